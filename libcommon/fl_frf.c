@@ -13,6 +13,7 @@
 #include "fl_linalg.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -141,8 +142,13 @@ int fl_frf(fl_ctx *ctx, const fl_eqs *e, size_t nw, const double *omega, double 
 {
     size_t nh = fl_eqs_nout(e) * e->m;
     int status = FL_EXIT_OK;
-    char *msg = NULL;
-    char *warn = NULL;
+    char *msg = NULL, *warn = NULL;
+    /* The frequencies are solved in parallel. So that a run says the same thing whatever the thread count
+     * and schedule, the error reported is the one at the lowest frequency index that failed (what a serial
+     * loop would have stopped at), and the warning quoted is the one at the lowest index that warned. A
+     * thread stops at its first failure; its chunks come in increasing index order, so the lowest failing
+     * index of the whole grid is always reached by the thread that owns it. */
+    size_t jfail = SIZE_MAX, jwarn = SIZE_MAX;
     int nwarn = 0;
     size_t next = 0;
 #pragma omp parallel reduction(+ : nwarn, next)
@@ -153,29 +159,45 @@ int fl_frf(fl_ctx *ctx, const fl_eqs *e, size_t nw, const double *omega, double 
         tc.verbosity = ctx->verbosity;
         fl_frf_work w = {0};
         bool ok = fl_frf_work_init(&tc, e, &w) == FL_EXIT_OK;
+        size_t tfail = ok ? SIZE_MAX : 0, twarn = SIZE_MAX;
+        char *twmsg = NULL;
 #pragma omp for schedule(dynamic, 4)
         for (size_t j = 0; j < nw; j++) {
             if (!ok || tc.status)
                 continue;
             double rc = 0;
             int side = 0;
+            int nw0 = tc.nwarn;
             if (frf_one(&tc, e, omega[j], &w, h + j * nh, &rc, &side) == FL_EXIT_OK) {
                 if (rcond)
                     rcond[j] = rc;
                 if (side)
                     next++;
+            } else {
+                tfail = j;
+            }
+            if (tc.nwarn > nw0 && twarn == SIZE_MAX && tc.warnmsg) {
+                twarn = j;
+                twmsg = strdup(tc.warnmsg); /* NULL (out of memory) only loses the quoted text */
             }
         }
         nwarn += tc.nwarn;
 #pragma omp critical(fl_frf_msg)
         {
-            if ((!ok || tc.status) && status == FL_EXIT_OK) {
+            if ((!ok || tc.status) && tfail < jfail) {
+                jfail = tfail;
                 status = tc.status ? tc.status : FL_EXIT_NOMEM;
-                msg = tc.errmsg ? fl_strdup(ctx, tc.errmsg) : NULL;
+                free(msg);
+                msg = tc.errmsg ? strdup(tc.errmsg) : NULL;
             }
-            if (tc.warnmsg && !warn)
-                warn = fl_strdup(ctx, tc.warnmsg);
+            if (twmsg && twarn < jwarn) {
+                jwarn = twarn;
+                free(warn);
+                warn = twmsg;
+                twmsg = NULL;
+            }
         }
+        free(twmsg);
         fl_frf_work_free(&w);
         fl_ctx_done(&tc);
     }
@@ -192,4 +214,3 @@ int fl_frf(fl_ctx *ctx, const fl_eqs *e, size_t nw, const double *omega, double 
     free(msg);
     return FL_EXIT_OK;
 }
-

@@ -6,6 +6,7 @@
  * converge"); an exactly singular and a numerically singular matrix (rank 1, condition ~1e16) are refused by
  * the LU with their own messages; an ill-conditioned but usable one (condition ~1e11) is solved with a warning.
  * The equations' frequency response (fl_frf_at) names the equations file and the flight condition.
+ * fl_frf, solving the frequencies in parallel, reports the failure at the lowest frequency index.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,6 +16,7 @@
 
 #include <complex.h>
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -172,6 +174,53 @@ static void test_frf_message_names_file_and_condition(void **state)
     fl_ctx_done(&c);
 }
 
+/* fl_frf over a grid on which the undamped two-coordinate system is singular at two frequencies (0.2 Hz,
+ * index 2, and 0.4 Hz, index 6, in the first two chunks of the schedule): whatever the number of threads, the error names the lower one, as a serial
+ * loop would (the frequencies are solved in parallel with a dynamic schedule). */
+static void test_frf_failure_is_the_lowest_frequency(void **state)
+{
+    (void)state;
+    enum { NW = 64 };
+    double om[NW];
+    for (size_t j = 0; j < NW; j++)
+        om[j] = 2 * M_PI * (0.1 + 0.05 * (double)j);
+    /* column-major 2 x 2: K = diag(om2^2, om6^2), M = I, no damping: Z(om_j) has an exact zero pivot */
+    double m1[4] = {om[2] * om[2], 0, 0, om[6] * om[6]}, m2[4] = {0}, m3[4] = {1, 0, 0, 1};
+    double complex c3[2] = {1, 1};
+    fl_eqs e;
+    memset(&e, 0, sizeof e);
+    e.path = "two.flm";
+    e.n = 2;
+    e.m = 1;
+    e.m1 = m1;
+    e.m2 = m2;
+    e.m3 = m3;
+    e.mach = 0.5;
+    e.vel = 100;
+    e.refc = 2;
+    e.aero.nr = e.aero.nc = 2;
+    fl_ctx c = quiet();
+    const double k0 = 0.0;
+    const double complex *cp = c3;
+    assert_int_equal(fl_ktab_build(&c, &e.gust, 2, 0, 1, 1, &k0, NULL, NULL, &cp, false, true, 100.0, FL_INTERP_LINEAR,
+                                   "C3"), FL_EXIT_OK);
+    double complex *h = calloc(2 * NW, sizeof *h);
+    assert_non_null(h);
+    const int threads[] = {1, 2, 3, 4, 8};
+    for (size_t t = 0; t < sizeof threads / sizeof *threads; t++)
+        for (int rep = 0; rep < 40; rep++) {
+            omp_set_num_threads(threads[t]);
+            fl_ctx tc = quiet();
+            assert_int_equal(fl_frf(&tc, &e, NW, om, h, NULL, NULL), FL_EXIT_NUMERIC);
+            if (!strstr(tc.errmsg, "equations of two.flm at MACH = 0.5, f = 0.2 Hz"))
+                fail_msg("%d threads: '%s'", threads[t], tc.errmsg);
+            fl_ctx_done(&tc);
+        }
+    free(h);
+    fl_ktab_free(&e.gust);
+    fl_ctx_done(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -180,6 +229,7 @@ int main(void)
         cmocka_unit_test(test_lstsq_ill_conditioned),
         cmocka_unit_test(test_lu_singular_and_ill_conditioned),
         cmocka_unit_test(test_frf_message_names_file_and_condition),
+        cmocka_unit_test(test_frf_failure_is_the_lowest_frequency),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
