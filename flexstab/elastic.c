@@ -28,6 +28,7 @@ int fs_modes_alloc(fl_ctx *ctx, size_t n, size_t h, fs_modes *m)
 void fs_modes_set_mach(const fl_aerobox_set *b, double mach, fs_modes *m)
 {
     size_t n = m->n;
+    m->mach = mach;
     for (size_t k = 0; k < m->h; k++)
         for (size_t j = 0; j < n; j++)
             m->zf[j + k * n] = mach < 1.0 ? m->wd[j + k * n]
@@ -65,6 +66,7 @@ int fs_modes_from_interp(fl_ctx *ctx, const fl_matrix *kd, const fl_matrix *kc, 
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: KHH is %zu x %zu, PHIKD has %zu modes", path, khh->nrows, khh->ncols, h);
     if ((rc = fs_modes_alloc(ctx, n, h, m)) != FL_EXIT_OK)
         return rc;
+    m->path = path;
     if ((rc = rows_by_box(ctx, kd, path, b, h, m->wd)) || (rc = rows_by_box(ctx, kc, path, b, h, m->wc)) ||
         (rc = rows_by_box(ctx, ks, path, b, h, m->s))) {
         fs_modes_free(m);
@@ -128,6 +130,40 @@ static void modal_forces(const fs_modes *mo, const fs_model *md, const double *d
  * M_RR a_R = q (Q_RE eta_E + Q_Rx x) load the elastic modes E through the coupling masses M_ER (inertia relief):
  *   (K_EE - q (Q_EE - M_ER M_RR^-1 Q_RE)) eta_E = q (Q_Ex - M_ER M_RR^-1 Q_Rx) x.
  * Reduces e (full h modes on entry) to the elastic modes in place; nothing to do without rigid-body modes. */
+/* The label of an elastic solve, which a failure message starts with: the modes file, the Mach number, the
+ * dynamic pressure when there is one (q >= 0), and what is solved (issue 17). Owned by the caller. */
+static char *elastic_label(fl_ctx *ctx, const fs_elastic_sys *e, double q, const char *what)
+{
+    if (q >= 0)
+        return fl_asprintf(ctx, "elastic system of %s at MACH = %g, Q = %g: %s", e->path ? e->path : "the modes",
+                           e->mach, q, what);
+    return fl_asprintf(ctx, "elastic system of %s at MACH = %g: %s", e->path ? e->path : "the modes", e->mach, what);
+}
+
+/* fl_solve_real with the label of elastic_label. */
+static int elastic_solve_real(fl_ctx *ctx, const fs_elastic_sys *e, double q, size_t n, double *a, size_t nrhs,
+                              double *b, const char *what)
+{
+    char *label = elastic_label(ctx, e, q, what);
+    if (!label)
+        return FL_EXIT_NOMEM;
+    int rc = fl_solve_real(ctx, n, a, nrhs, b, label);
+    free(label);
+    return rc;
+}
+
+/* fl_eig_real with the label of elastic_label. */
+static int elastic_eig_real(fl_ctx *ctx, const fs_elastic_sys *e, size_t n, double *a, double complex *ev,
+                            const char *what)
+{
+    char *label = elastic_label(ctx, e, -1, what);
+    if (!label)
+        return FL_EXIT_NOMEM;
+    int rc = fl_eig_real(ctx, n, a, ev, NULL, label);
+    free(label);
+    return rc;
+}
+
 static int inertia_relief(fl_ctx *ctx, const fs_modes *mo, fs_elastic_sys *e)
 {
     size_t n = e->n, h = e->h, ncol = e->ncol, nr = 0, ne = 0;
@@ -178,7 +214,7 @@ static int inertia_relief(fl_ctx *ctx, const fs_modes *mo, fs_elastic_sys *e)
         for (size_t k = 0; k < ncol; k++)
             g[a + (ne + k) * nr] = e->qhx[r[a] + k * h];
     }
-    if ((rc = fl_solve_real(ctx, nr, mrr, m, g, "MHH of the rigid-body modes")) != FL_EXIT_OK)
+    if ((rc = elastic_solve_real(ctx, e, -1, nr, mrr, m, g, "MHH of the rigid-body modes")) != FL_EXIT_OK)
         goto done;
     for (size_t a = 0; a < ne; a++) {
         size_t i = el[a];
@@ -231,6 +267,8 @@ int fs_elastic_prepare(fl_ctx *ctx, const fs_model *md, const fs_modes *mo, cons
     e->n = n;
     e->h = h;
     e->ncol = ncol;
+    e->path = mo->path;
+    e->mach = mo->mach;
     e->p = fl_malloc(ctx, n * h, sizeof *e->p);
     e->dcp0 = fl_malloc(ctx, n * ncol, sizeof *e->dcp0);
     e->qhh = fl_malloc(ctx, h * h, sizeof *e->qhh);
@@ -257,9 +295,9 @@ int fs_elastic_prepare(fl_ctx *ctx, const fs_model *md, const fs_modes *mo, cons
     h = e->h;
     /* divergence: eigenvalues of K^-1 Qhh */
     memcpy(kinv, e->qhh, h * h * sizeof *kinv);
-    if ((rc = fl_solve_real(ctx, h, e->khh, h, kinv, "KHH of the elastic modes")) != FL_EXIT_OK)
+    if ((rc = elastic_solve_real(ctx, e, -1, h, e->khh, h, kinv, "KHH of the elastic modes")) != FL_EXIT_OK)
         goto done;
-    if ((rc = fl_eig_real(ctx, h, kinv, ev, NULL, "K^-1 Qhh")) != FL_EXIT_OK)
+    if ((rc = elastic_eig_real(ctx, e, h, kinv, ev, "K^-1 Qhh")) != FL_EXIT_OK)
         goto done;
     e->qdiv = smallest_positive_q(ev, h);
     rc = FL_EXIT_OK;
@@ -292,7 +330,7 @@ int fs_elastic_solve(fl_ctx *ctx, const fs_elastic_sys *e, double q, double *dcp
         a[i] = e->khh[i] - q * e->qhh[i];
     for (size_t i = 0; i < h * ncol; i++)
         eta[i] = q * e->qhx[i];
-    if ((rc = fl_solve_real(ctx, h, a, ncol, eta, "K - q Qhh (at or beyond divergence?)")) != FL_EXIT_OK)
+    if ((rc = elastic_solve_real(ctx, e, q, h, a, ncol, eta, "K - q Qhh (at or beyond divergence?)")) != FL_EXIT_OK)
         goto done;
     memcpy(dcp, e->dcp0, n * ncol * sizeof *dcp);
     for (size_t k = 0; k < ncol; k++)
@@ -341,9 +379,9 @@ int fs_reversal(fl_ctx *ctx, const fs_elastic_sys *e, size_t col, double c_rigid
         b[i + h * m] = e->qhx[i + col * h];
     }
     a[h + h * m] = c_rigid;
-    if ((rc = fl_solve_real(ctx, m, a, m, b, "bordered KHH (control reversal)")) != FL_EXIT_OK)
+    if ((rc = elastic_solve_real(ctx, e, -1, m, a, m, b, "bordered KHH (control reversal)")) != FL_EXIT_OK)
         goto done;
-    if ((rc = fl_eig_real(ctx, m, b, ev, NULL, "A^-1 B (control reversal)")) != FL_EXIT_OK)
+    if ((rc = elastic_eig_real(ctx, e, m, b, ev, "A^-1 B (control reversal)")) != FL_EXIT_OK)
         goto done;
     *qrev = smallest_positive_q(ev, m);
     rc = FL_EXIT_OK;

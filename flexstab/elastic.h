@@ -23,6 +23,8 @@ typedef struct fs_modes {
     double *zf;                /* n x h (owned): displacement at the method's force point (fs_modes_set_mach) */
     double *khh;               /* h x h (owned)                                                          */
     double *mhh;               /* h x h (owned) generalized mass, or NULL (needed with rigid-body modes) */
+    const char *path;          /* the modes file, for messages (not owned; NULL when built by the caller)    */
+    double mach;               /* the Mach number of zf (fs_modes_set_mach), for messages                 */
 } fs_modes;
 
 /* Allocate n x h modes (zeroed) and h x h KHH (mhh stays NULL: set it for free-free structures). */
@@ -48,6 +50,8 @@ typedef struct fs_elastic_sys {
     size_t n, h, ncol, nrigid;
     double *p, *dcp0, *qhh, *qhx, *khh;
     double qdiv;
+    const char *path;          /* the modes file and the Mach number, named by a failing solve's message */
+    double mach;
 } fs_elastic_sys;
 
 /* Form the elastic system from the factored AJJ (lu) and the rigid normalwash w (n x ncol). Modes with zero

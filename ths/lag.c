@@ -11,24 +11,27 @@
 #include <string.h>
 
 /* K(s) of the Kussner filter (KD without one). */
-static int kussner(fl_ctx *ctx, const fl_lagstate *l, double complex sv, double complex *k)
+static int kussner(fl_ctx *ctx, const ths_sys *s, double complex sv, double complex *k)
 {
+    const fl_lagstate *l = s->lag;
     *k = l->kd;
     if (l->nf == 0)
         return FL_EXIT_OK;
     size_t nf = l->nf;
     double complex *z = fl_malloc(ctx, nf * nf, sizeof *z), *b = fl_malloc(ctx, nf, sizeof *b);
     int r = FL_EXIT_NOMEM;
-    if (z && b) {
+    char *what = ths_solve_label(ctx, s, sv, "Kussner filter (sI - KUSSA)");
+    if (z && b && what) {
         for (size_t j = 0; j < nf; j++) {
             for (size_t i = 0; i < nf; i++)
                 z[i + j * nf] = (i == j ? sv : 0.0) - l->ka[i + j * nf];
             b[j] = l->kb[j];
         }
-        if (!(r = fl_solve_complex(ctx, nf, z, 1, b, "Kussner filter (sI - KUSSA)")))
+        if (!(r = fl_solve_complex(ctx, nf, z, 1, b, what)))
             for (size_t j = 0; j < nf; j++)
                 *k += l->kc[j] * b[j];
     }
+    free(what);
     free(z);
     free(b);
     return r;
@@ -52,7 +55,7 @@ int ths_frf_lag(fl_ctx *ctx, const ths_sys *s, double complex sv, double complex
     if (!z || !x || !la || !lc)
         goto done;
     double complex ks;
-    if ((rc = kussner(ctx, l, sv, &ks)))
+    if ((rc = kussner(ctx, s, sv, &ks)))
         goto done;
     for (size_t j = 0; j < ns; j++)
         for (size_t i = 0; i < ns; i++)
@@ -62,7 +65,12 @@ int ths_frf_lag(fl_ctx *ctx, const ths_sys *s, double complex sv, double complex
         for (size_t i = 0; i < ns; i++)
             x[i] += l->b[i + g * ns] * v;
     }
-    if ((rc = fl_solve_complex(ctx, ns, z, 1, x, "lag-state form (sI - ASTATE)")))
+    char *what = ths_solve_label(ctx, s, sv, "lag-state form (sI - ASTATE)");
+    if (!what)
+        goto done;
+    rc = fl_solve_complex(ctx, ns, z, 1, x, what);
+    free(what);
+    if (rc)
         goto done;
     for (size_t i = 0; i < n; i++)
         h[i] = x[i];

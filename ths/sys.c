@@ -146,6 +146,12 @@ done:
  * per table): Z(s) = M1 + M4 + s (M2 + M5) + s^2 M3, H_L = (LM1 + LM4 + s (LM2 + LM5) + s^2 LM3) H_q + r LC3, the
  * analytic continuation of the FRF (for s = i omega it is fl_frf_at). h: nout x m. Used by the exponential window.
  */
+char *ths_solve_label(fl_ctx *ctx, const ths_sys *s, double complex sv, const char *what)
+{
+    return fl_asprintf(ctx, "equations of %s at MACH = %g, V = %g, s = %.6g%+.6gi rad/s: %s", s->path ? s->path : "-",
+                       s->mach, s->vel, creal(sv), cimag(sv), what);
+}
+
 int ths_frf_s(fl_ctx *ctx, const ths_sys *s, double complex sv, double complex *h)
 {
     if (s->lag)
@@ -167,7 +173,12 @@ int ths_frf_s(fl_ctx *ctx, const ths_sys *s, double complex sv, double complex *
                sv * sv * s->m3[i];
     for (size_t i = 0; i < n * m; i++)
         c[i] *= r;
-    if ((rc = fl_solve_complex(ctx, n, z, m, c, "Z(s) of the exponential window")))
+    char *what = ths_solve_label(ctx, s, sv, "Z(s) of the exponential window");
+    if (!what)
+        goto done;
+    rc = fl_solve_complex(ctx, n, z, m, c, what);
+    free(what);
+    if (rc)
         goto done;
     for (size_t j = 0; j < m; j++)
         memcpy(h + j * nout, c + j * n, n * sizeof *h);

@@ -49,6 +49,10 @@ int ths_frf(fl_ctx *ctx, const ths_sys *s, double omega, double complex *hq, dou
  * constant-coefficient equations only (ths_sys_constant): Z(s) = M1 + M4 + s (M2 + M5) + s^2 M3, the analytic
  * continuation the exponential window needs (docs/ths.md section 3.5). */
 int ths_frf_s(fl_ctx *ctx, const ths_sys *s, double complex sv, double complex *h);
+/* The label of a solve at s (what a failure message starts with): "equations of FILE at MACH = .., V = ..,
+ * s = ..+..i rad/s: WHAT" (issue 17: a numerical failure names the matrix and the flight condition). Owned by the
+ * caller; NULL (out of memory, recorded in ctx) on failure. */
+char *ths_solve_label(fl_ctx *ctx, const ths_sys *s, double complex sv, const char *what);
 
 /* The same from eom's lag-state form (s->lag, lag.c), exact at any complex s: h (nout x 1) per unit gust velocity;
  * loads' aerodynamic terms from their tables at real s = i omega, constant ones only at complex s. ths uses it

@@ -321,6 +321,27 @@ static void test_free_airplane_plunge_pitch(void **state)
     assert_true(fabs(rf.cla_el / rf.cla_rigid / eff - 1) < 1e-9);
 }
 
+/* A singular elastic solve names the modes file, the Mach number and the dynamic pressure (issue 17): one
+ * mode with KHH = 0 at Q = 0, and the bordered control-reversal matrix [K 0; c_eta c] with K = 0. */
+static void test_singular_solve_names_file_and_condition(void **state)
+{
+    (void)state;
+    fl_ctx ctx;
+    fl_ctx_init(&ctx, "flexstab");
+    ctx.log = NULL;
+    double p[1] = {1}, dcp0[1] = {1}, qhh[1] = {1}, qhx[1] = {1}, khh[1] = {0}, dcp[1];
+    fs_elastic_sys e = {.n = 1, .h = 1, .ncol = 1, .p = p, .dcp0 = dcp0, .qhh = qhh, .qhx = qhx, .khh = khh,
+                        .qdiv = INFINITY, .path = "m.flm", .mach = 0.8};
+    assert_int_equal(fs_elastic_solve(&ctx, &e, 0.0, dcp), FL_EXIT_NUMERIC);
+    if (!strstr(ctx.errmsg, "elastic system of m.flm at MACH = 0.8, Q = 0: K - q Qhh"))
+        fail_msg("'%s'", ctx.errmsg);
+    double ceta[1] = {1}, qrev;
+    assert_int_equal(fs_reversal(&ctx, &e, 0, 1.0, ceta, &qrev), FL_EXIT_NUMERIC);
+    if (!strstr(ctx.errmsg, "elastic system of m.flm at MACH = 0.8: bordered KHH (control reversal)"))
+        fail_msg("'%s'", ctx.errmsg);
+    fl_ctx_done(&ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -330,6 +351,7 @@ int main(void)
         cmocka_unit_test(test_flap_reversal_subsonic_consistency),
         cmocka_unit_test(test_free_to_plunge_inertia_relief),
         cmocka_unit_test(test_free_airplane_plunge_pitch),
+        cmocka_unit_test(test_singular_solve_names_file_and_condition),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

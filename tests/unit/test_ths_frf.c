@@ -171,10 +171,43 @@ static void test_lag_state(void **state)
         assert_true(cabs(h[0] - ref) < 1e-13 * cabs(ref));
         assert_true(cabs(h[1] - refl) < 1e-13 * cabs(refl));
     }
+    /* at the Kussner filter's pole s = ka, sI - KUSSA is singular: the message names the equations file, the
+     * flight condition and s (issue 17) */
+    s->path = "lag.flm";
+    s->mach = 0.7;
+    double complex hbad[2];
+    assert_int_equal(ths_frf_s(&ctx, s, ka, hbad), FL_EXIT_NUMERIC);
+    if (!strstr(ctx.errmsg, "equations of lag.flm at MACH = 0.7, V = 50, s = -3+0i rad/s: Kussner filter (sI - KUSSA)"))
+        fail_msg("'%s'", ctx.errmsg);
     double complex roots[3];
     size_t nr;
     assert_int_equal(ths_roots(&ctx, s, roots, &nr), FL_EXIT_OK);
     assert_int_equal(nr, 3); /* the oscillator's pair and the filter's ka */
+    ths_sys_free(s);
+    fl_ctx_done(&ctx);
+}
+
+/* Z(s) of the exponential window, M1 = M2 = 0 (a free mass): singular at s = 0; the message names the
+ * equations file, the flight condition and s. */
+static void test_window_singular_message(void **state)
+{
+    (void)state;
+    fl_ctx ctx;
+    fl_ctx_init(&ctx, "ths");
+    ctx.log = NULL;
+    double m1 = 0.0, m2 = 0.0, m3 = 2.0;
+    double complex c3 = 1.0;
+    ths_kdata kd0 = {.k = 0.0, .c3 = &c3};
+    ths_sys *s = ths_sys_new(&ctx, 1, 1, &m1, &m2, &m3, VEL, REFC, true, 1, &kd0);
+    assert_non_null(s);
+    s->path = "free.flm";
+    s->mach = 0.25;
+    double complex h[1];
+    assert_int_equal(ths_frf_s(&ctx, s, 0.0, h), FL_EXIT_NUMERIC);
+    if (!strstr(ctx.errmsg, "equations of free.flm at MACH = 0.25, V = 50, s = 0+0i rad/s: Z(s) of the exponential window"))
+        fail_msg("'%s'", ctx.errmsg);
+    assert_int_equal(ths_frf_s(&ctx, s, 0.5, h), FL_EXIT_OK);   /* Z(0.5) = 0.5, per unit gust velocity: h = 1 / (0.5 V) */
+    assert_true(cabs(h[0] - 1.0 / (0.5 * VEL)) < 1e-15);
     ths_sys_free(s);
     fl_ctx_done(&ctx);
 }
@@ -184,6 +217,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_spline_in_k),
         cmocka_unit_test(test_lag_state),
+        cmocka_unit_test(test_window_singular_message),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
