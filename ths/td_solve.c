@@ -681,18 +681,22 @@ int ths_td_solve(fl_ctx *ctx, const ths_sys *s, const ths_rfa *f, const ths_ss *
         while (tj - tcur > 1e-12 * fmax(1.0, tj)) {
             while (ib < nbp && bp[ib] <= tcur * (1 + 1e-14))
                 ib++;
-            double stop = tj;
+            /* CVODE runs on to the next breakpoint (or the end) and interpolates the outputs between its own
+             * steps (CV_NORMAL), so the output step does not cut the integration step. With a sampled series
+             * (THSTURB) u' is only continuous at the series' knots: stop at every output there as before. */
+            double target = tj;
             bool at_bp = false;
             if (ib < nbp && bp[ib] <= tj * (1 + 1e-14)) {
-                stop = bp[ib];
+                target = bp[ib];
                 at_bp = true;
             }
+            double stop = nser ? target : ib < nbp ? fmin(bp[ib], tend) : tend;
             if ((flag = CVodeSetStopTime(mem, stop))) {
                 r = cv_fail(ctx, "CVodeSetStopTime", flag, tcur);
                 goto done;
             }
             double tret = tcur;
-            flag = CVode(mem, stop, y, &tret, CV_NORMAL);
+            flag = CVode(mem, target, y, &tret, CV_NORMAL);
             if (flag < 0) {
                 r = cv_fail(ctx, "integration", flag, tret);
                 goto done;
@@ -700,7 +704,7 @@ int ths_td_solve(fl_ctx *ctx, const ths_sys *s, const ths_rfa *f, const ths_ss *
             tcur = tret;
             /* restart at a breakpoint (u' jumps) and at a switching of a nonlinear element */
             /* (CVODE returns CV_SUCCESS, not CV_TSTOP_RETURN, when the stop time is also the output time) */
-            bool reached = at_bp && flag != CV_ROOT_RETURN && tcur >= stop * (1 - 1e-14);
+            bool reached = at_bp && flag != CV_ROOT_RETURN && tcur >= target * (1 - 1e-14);
             if (reached || flag == CV_ROOT_RETURN) {
                 add_stats(mem, st);
                 if ((flag = CVodeReInit(mem, tcur, y))) {
