@@ -1,8 +1,10 @@
 # flexloads - top-level build.
 #
 #   make            build libcommon and every program into bin/
-#   make test       build, then run the cmocka unit tests, the shell tests and the case regressions
-#   make asan       the same tests with AddressSanitizer and UBSan (objects in build/asan, binaries there)
+#   make test       build, then run the cmocka unit tests, the shell tests and the case regressions, then
+#                   build them with AddressSanitizer and UBSan and run them again (what CI runs)
+#   make check      the first pass of make test only (release build; quicker while developing)
+#   make asan       the second pass only: the tests with AddressSanitizer and UBSan (objects in build/asan)
 #   make valgrind   the unit tests under valgrind memcheck, and the shell tests with every program wrapped in it
 #   make bench      build and run the benchmarks in bench/ (they print their figures)
 #   make fuzz       build the libFuzzer targets with clang-14 and run each FUZZ_SECONDS (default 60)
@@ -30,6 +32,7 @@ SANFLAGS :=
 OPT      := -O2
 endif
 BIN      := $(if $(filter 1,$(SAN)),$(OUT)/bin,bin)
+NPROC    := $(shell nproc 2>/dev/null || echo 2)
 
 CPPFLAGS := -Ilibcommon -I/usr/include/suitesparse -DFL_VERSION='"$(VERSION)"' -D_DEFAULT_SOURCE
 CFLAGS   := -std=c17 $(OPT) -g -Wall -Wextra -Werror -fopenmp $(SANFLAGS)
@@ -46,7 +49,7 @@ LIBCOMMON := $(OUT)/libflcommon.a
 UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(OUT)/tests/%)
 
-.PHONY: all test asan valgrind bench clean demo fuzz
+.PHONY: all test check asan valgrind bench clean demo fuzz
 all: $(PROGRAMS:%=$(BIN)/%) $(UNIT_BIN)
 
 $(OUT)/%.o: %.c
@@ -97,11 +100,17 @@ $(OUT)/tests/%: $(OUT)/tests/unit/%.o $$(if $$(call unit_prog,$$*),$(OUT)/lib$$(
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ -lcmocka $(LDLIBS)
 
+# make test: the release pass, then the sanitizer pass (issue 17: CI runs the sanitizer build); one count.
 test: all
+	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(NPROC)) SAN=1 all
+	@FL_BIN=$(abspath $(BIN)) FL_UNIT=$(abspath $(OUT)/tests) FL_SAN_BIN=$(abspath build/asan/bin) \
+	    FL_SAN_UNIT=$(abspath build/asan/tests) sh tests/run-tests.sh
+
+check: all
 	@FL_BIN=$(abspath $(BIN)) FL_UNIT=$(abspath $(OUT)/tests) sh tests/run-tests.sh
 
 asan:
-	$(MAKE) SAN=1 test
+	$(MAKE) SAN=1 check
 
 valgrind: all
 	@FL_BIN=$(abspath $(BIN)) FL_UNIT=$(abspath $(OUT)/tests) FL_VALGRIND=1 sh tests/run-tests.sh
