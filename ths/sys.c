@@ -71,73 +71,37 @@ int ths_roots(fl_ctx *ctx, const ths_sys *s, double complex *roots, size_t *nroo
 {
     if (s->lag)
         return ths_lag_roots(ctx, s, roots, nroots);
-    size_t n = s->n, n2 = 2 * n;
-    double complex *a0 = fl_malloc(ctx, n * n, sizeof *a0), *mu = fl_malloc(ctx, n2, sizeof *mu);
-    double *as = fl_calloc(ctx, n2 * n2, sizeof *as), *e = fl_calloc(ctx, n2 * n2, sizeof *e);
-    int r = ctx->status ? ctx->status : FL_EXIT_NOMEM;
+    size_t n = s->n;
     *nroots = 0;
-    if (!a0 || !mu || !as || !e)
+    double complex *a0 = fl_malloc(ctx, n * n, sizeof *a0);
+    double *kk = fl_malloc(ctx, n * n, sizeof *kk), *bb = fl_malloc(ctx, n * n, sizeof *bb);
+    int r = FL_EXIT_NOMEM;
+    if (!a0 || !kk || !bb)
         goto done;
+    /* M3 s^2 + (M2 + M5) s + M1 + Re A(k0): the aerodynamics at the first tabulated k (the only one of
+     * constant-coefficient equations), the pencil of libcommon's shift-and-invert root finder */
     double wk = 2.0 * s->vel / s->refc;
     fl_ktab_eval(&s->aero, s->aero.nk ? s->aero.k[0] : 0.0, wk, a0, NULL);
     const double *m5 = s->aero.nk ? s->aero.m5first : NULL;
-    /* a scale for the shift: sqrt of the largest |K| / |M3| entries ratio, or 1 */
-    double kmax = 0.0, mmax = 0.0;
     for (size_t i = 0; i < n * n; i++) {
-        kmax = fmax(kmax, fabs(s->m1[i] + creal(a0[i])));
-        mmax = fmax(mmax, fabs(s->m3[i]));
+        kk[i] = s->m1[i] + creal(a0[i]);
+        bb[i] = s->m2[i] + (m5 ? m5[i] : 0.0);
     }
-    double scale = (kmax > 0.0 && mmax > 0.0) ? sqrt(kmax / mmax) : 1.0;
-    const double shifts[] = {0.7316, 1.9172, 0.2153, 5.113};
-    double sigma_used = 0.0;
-    for (size_t is = 0; is < sizeof shifts / sizeof *shifts; is++) {
-        double sigma = shifts[is] * scale;
-        memset(as, 0, n2 * n2 * sizeof *as);
-        memset(e, 0, n2 * n2 * sizeof *e);
-        for (size_t i = 0; i < n; i++) {
-            as[i + (n + i) * n2] = 1.0;          /* A - sigma E, top: [-sigma I, I] */
-            as[i + i * n2] = -sigma;
-            e[i + i * n2] = 1.0;
-        }
-        for (size_t j = 0; j < n; j++)
-            for (size_t i = 0; i < n; i++) {
-                size_t ij = i + j * n;
-                as[n + i + j * n2] = -(s->m1[ij] + creal(a0[ij]));
-                as[n + i + (n + j) * n2] = -(s->m2[ij] + (m5 ? m5[ij] : 0.0)) - sigma * s->m3[ij];
-                e[n + i + (n + j) * n2] = s->m3[ij];
-            }
-        FILE *log = ctx->log;
-        int status = ctx->status, nwarn = ctx->nwarn;
-        ctx->log = NULL; /* a singular (or ill-conditioned) shift is retried with the next one */
-        r = fl_solve_real(ctx, n2, as, n2, e, "shifted first-order form of the equations");
-        ctx->log = log;
-        ctx->status = status;
-        ctx->nwarn = nwarn;
-        if (r == FL_EXIT_OK) {
-            sigma_used = sigma;
-            break;
-        }
-        if (is + 1 == sizeof shifts / sizeof *shifts) {
-            r = fl_fail(ctx, FL_EXIT_NUMERIC, "%s (MACH = %g, V = %g): the equations' first-order form (KHH, BHH, "
-                        "MHH and the aerodynamics at k = 0) is singular at every trial shift: no stiffness, damping or "
-                        "mass on some coordinate?", s->path ? s->path : "equations", s->mach, s->vel);
-            goto done;
-        }
-    }
-    if ((r = fl_eig_real(ctx, n2, e, mu, NULL, "first-order form of the equations")))
+    char *what = fl_asprintf(ctx, "first-order form of the equations of %s at MACH = %g, V = %g",
+                             s->path ? s->path : "-", s->mach, s->vel);
+    if (!what)
         goto done;
-    double mumax = 0.0;
-    for (size_t i = 0; i < n2; i++)
-        mumax = fmax(mumax, cabs(mu[i]));
-    for (size_t i = 0; i < n2; i++)
-        if (cabs(mu[i]) > 1e-10 * mumax)
-            roots[(*nroots)++] = sigma_used + 1.0 / mu[i];
-    r = FL_EXIT_OK;
+    bool singular = false;
+    r = fl_pencil_roots(ctx, n, kk, bb, s->m3, roots, nroots, &singular, what);
+    free(what);
+    if (r == FL_EXIT_OK && singular)
+        r = fl_fail(ctx, FL_EXIT_NUMERIC, "%s (MACH = %g, V = %g): the equations' first-order form (KHH, BHH, "
+                    "MHH and the aerodynamics at k = 0) is singular at every trial shift: no stiffness, damping or "
+                    "mass on some coordinate?", s->path ? s->path : "equations", s->mach, s->vel);
 done:
     free(a0);
-    free(mu);
-    free(as);
-    free(e);
+    free(kk);
+    free(bb);
     return r;
 }
 
