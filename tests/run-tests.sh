@@ -75,7 +75,7 @@ run_pass() {
             cat >"$vbin/$n" <<WRAP
 #!/bin/sh
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
-exec valgrind -q --leak-check=full --errors-for-leak-kinds=definite \\
+exec valgrind -q --leak-check=full --errors-for-leak-kinds=definite --show-leak-kinds=definite \\
     --log-file="\$FL_VGLOG/$n.%p.vg" "$b" "\$@"
 WRAP
             chmod +x "$vbin/$n"
