@@ -160,6 +160,13 @@ int dublat_modes_from_interp(fl_ctx *ctx, const fl_matrix *kd, const fl_matrix *
     }
     if (h == 0)
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: matrix %s has no mode (no column)", path, kd->name);
+    for (int c = 1; c < 3; c++) {   /* the same modes in the same order in the three matrices */
+        long j = fl_labels_differ(kd->col_labels, q[c]->col_labels, h);
+        if (j >= 0)
+            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s column %ld is '%s' but %s column %ld is '%s': the modes differ",
+                           path, q[c]->name, j + 1, q[c]->col_labels[j] ? q[c]->col_labels[j] : "(none)", kd->name,
+                           j + 1, kd->col_labels[j] ? kd->col_labels[j] : "(none)");
+    }
     m->n = n;
     m->h = h;
     m->zd = fl_calloc(ctx, n * h, sizeof *m->zd);
@@ -184,6 +191,12 @@ int dublat_modes_from_interp(fl_ctx *ctx, const fl_matrix *kd, const fl_matrix *
             long i = fl_aerobox_find(b, (int64_t)id);
             if (i < 0)
                 continue;
+            if (seen[i]) {   /* as dublat_modes_from_matrix: which of the two rows would be the box's? */
+                int rc = fl_fail(ctx, FL_EXIT_INPUT, "%s: matrix %s has row \"%s\" twice", path, q[c]->name, lab);
+                free(seen);
+                dublat_modes_free(m);
+                return rc;
+            }
             seen[i] = 1;
             for (size_t j = 0; j < h; j++)
                 dst[(size_t)i + j * n] = fl_matrix_get(q[c], r, j);

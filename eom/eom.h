@@ -137,6 +137,12 @@ typedef struct eom_coords {
     double *mhh, *khh, *bhh;   /* n x n M3, M1, M2                                                       */
 } eom_coords;
 
+/* The kinds of the upstream files (upstream.c): interp or modes for the modal file; for the aerodynamic file
+ * dublat-gaf (option 1), dublat-aic (2, 3; or a dublat-gaf file with AJJ), flexstab (4). FL_EXIT_INPUT naming
+ * path and what was expected otherwise. */
+int eom_check_modal_kind(fl_ctx *ctx, const fl_matfile *modal, const char *path);
+int eom_check_aero_kind(fl_ctx *ctx, const fl_matfile *aero, const char *path, int option);
+
 /* Take the coordinates from the interp (or modes) file: MHH, KHH (required), FREQ, MODETYPE (optional);
  * rename the EOMRB coordinates and the control-surface modes (CSMODE labels of the deck). */
 int eom_coords_read(fl_ctx *ctx, const fl_matfile *f, const char *path, const fl_deck *d, const eom_setup *s,

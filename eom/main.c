@@ -843,23 +843,13 @@ static int run(fl_ctx *ctx, const options *opt)
     /* modal file */
     if ((rc = fl_matfile_read_upstream(ctx, opt->modal, NULL, j.deck->hash, j.out, &j.modal)))
         goto done;
-    if (!j.modal->kind || (strcmp(j.modal->kind, "interp") && strcmp(j.modal->kind, "modes"))) {
-        rc = fl_fail(ctx, FL_EXIT_INPUT, "%s: is a '%s' file, expected the modal file of interp (or modes)", opt->modal,
-                     j.modal->kind ? j.modal->kind : "(no kind)");
+    if ((rc = eom_check_modal_kind(ctx, j.modal, opt->modal)))
         goto done;
-    }
     memcpy(j.modal_hash, j.out->up[j.out->nup - 1].hash, FL_HASH_HEX);
     /* aero file */
-    /* option 4 is option 3 with flexstab's steady AIC (same matrices, KFREQ = 0, any Mach flexstab covers) */
-    const char *want = j.setup.option == 1 ? "dublat-gaf" : j.setup.option == 4 ? "flexstab" : "dublat-aic";
-    if ((rc = fl_matfile_read_upstream(ctx, opt->aero, NULL, j.deck->hash, j.out, &j.aero)))
+    if ((rc = fl_matfile_read_upstream(ctx, opt->aero, NULL, j.deck->hash, j.out, &j.aero)) ||
+        (rc = eom_check_aero_kind(ctx, j.aero, opt->aero, j.setup.option)))
         goto done;
-    if (!j.aero->kind || (strcmp(j.aero->kind, want) &&
-                          !(j.setup.option > 1 && !strcmp(j.aero->kind, "dublat-gaf") && fl_matfile_find(j.aero, "AJJ", NULL)))) {
-        rc = fl_fail(ctx, FL_EXIT_INPUT, "%s: is a '%s' file, expected '%s' for option %d", opt->aero,
-                     j.aero->kind ? j.aero->kind : "(no kind)", want, j.setup.option);
-        goto done;
-    }
     if ((rc = eom_coords_read(ctx, j.modal, opt->modal, j.deck, &j.setup, &j.co)))
         goto done;
     size_t n = j.co.n;

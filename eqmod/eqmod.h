@@ -97,6 +97,11 @@ typedef struct eqmod_job {
 
 /* Number of generalized coordinates (rows of KHH). */
 size_t eqmod_n(const eqmod_job *j);
+/* Check the inputs before any operation: KHH square with n > 0 rows, the equations' n x n and n-row matrices
+ * of that size, and (with load equations) every load matrix over the coordinates (LM1..LM5, LM4QS, LM5QS)
+ * with n columns labelled as the rows of KHH. FL_EXIT_INPUT with a message naming both files. Called by
+ * eqmod_run_script. */
+int eqmod_check_inputs(fl_ctx *ctx, const eqmod_job *j);
 /* Run the whole script text (lines numbered from 1) on the job. */
 int eqmod_run_script(fl_ctx *ctx, eqmod_job *j, const char *text);
 void eqmod_job_free_inputs(eqmod_job *j);

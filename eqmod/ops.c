@@ -1427,10 +1427,51 @@ static int run_line(fl_ctx *ctx, eqmod_job *j, const char *where, char **tok, in
                    "ADDCOORD, BACKUP, RHS, AXES)", where, op);
 }
 
+int eqmod_check_inputs(fl_ctx *ctx, const eqmod_job *j)
+{
+    const fl_matrix *k = khh(j);
+    if (!k)
+        return fl_fail(ctx, FL_EXIT_INPUT, "%s: no matrix KHH", j->eq_path);
+    size_t n = k->nrows;
+    if (n == 0 || k->ncols != n)
+        return fl_fail(ctx, FL_EXIT_INPUT, "%s: KHH is %zu x %zu, expected square and not empty", j->eq_path,
+                       k->nrows, k->ncols);
+    /* the equations' own matrices over the coordinates */
+    for (size_t i = 0; i < j->eq->nmats; i++) {
+        const fl_matrix *m = j->eq->mats[i];
+        bool sq = in_list(SQ_NAMES, m->name), rows = sq || in_list(ROW_NAMES, m->name);
+        if (rows && (m->nrows != n || (sq && m->ncols != n)))
+            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s (record %zu) is %zu x %zu, but KHH has %zu generalized "
+                           "coordinates", j->eq_path, m->name, i + 1, m->nrows, m->ncols, n);
+    }
+    if (!j->ld)
+        return FL_EXIT_OK;
+    /* the load equations' columns must be the same coordinates, in the same order (docs/loads.md 6) */
+    for (size_t i = 0; i < j->ld->nmats; i++) {
+        const fl_matrix *m = j->ld->mats[i];
+        if (!in_list(LCOL_NAMES, m->name))
+            continue;
+        if (m->ncols != n)
+            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s (record %zu) has %zu columns, but the equations %s have %zu "
+                           "generalized coordinates (KHH): inconsistent generalized coordinates (load equations of "
+                           "other equations?)", j->ld_path, m->name, i + 1, m->ncols, j->eq_path, n);
+        for (size_t c = 0; k->row_labels && c < n; c++) {
+            const char *want = k->row_labels[c], *have = m->col_labels ? m->col_labels[c] : NULL;
+            if (want && (!have || strcmp(have, want) != 0))
+                return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s column %zu is labelled '%s', but coordinate %zu of the "
+                               "equations %s is '%s': inconsistent generalized coordinates (load equations of other "
+                               "equations?)", j->ld_path, m->name, c + 1, have ? have : "(none)", c + 1, j->eq_path,
+                               want);
+        }
+    }
+    return FL_EXIT_OK;
+}
+
 int eqmod_run_script(fl_ctx *ctx, eqmod_job *j, const char *text)
 {
-    if (!khh(j))
-        return fl_fail(ctx, FL_EXIT_INPUT, "%s: no matrix KHH", j->eq_path);
+    int r0 = eqmod_check_inputs(ctx, j);
+    if (r0)
+        return r0;
     char *copy = fl_strdup(ctx, text);
     if (!copy)
         return FL_EXIT_NOMEM;

@@ -40,6 +40,8 @@ static int rows_by_box(fl_ctx *ctx, const fl_matrix *x, const char *path, const 
     size_t n = b->nbox;
     if (x->ncols != h)
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s has %zu columns, PHIKD %zu", path, x->name, x->ncols, h);
+    if (!x->row_labels)
+        return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s has no row labels (\"box ID\" expected)", path, x->name);
     for (size_t j = 0; j < n; j++) {
         char lab[40];
         snprintf(lab, sizeof lab, "box %lld", (long long)b->box[j].id);
@@ -63,6 +65,18 @@ int fs_modes_from_interp(fl_ctx *ctx, const fl_matrix *kd, const fl_matrix *kc, 
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: PHIKD has no mode", path);
     if (khh->nrows != h || khh->ncols != h)
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: KHH is %zu x %zu, PHIKD has %zu modes", path, khh->nrows, khh->ncols, h);
+    /* the same modes in the same order: PHIKC, PHIKS and the rows of KHH (and MHH) labelled as PHIKD's columns */
+    const fl_matrix *same[4] = {kc, ks, khh, mhh};
+    for (int t = 0; t < 4; t++) {
+        if (!same[t] || same[t]->ncols != h || (t >= 2 && same[t]->nrows != h))
+            continue;      /* sizes are checked below */
+        char *const *lab = t < 2 ? same[t]->col_labels : same[t]->row_labels;
+        long j = fl_labels_differ(kd->col_labels, lab, h);
+        if (j >= 0)
+            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s %s %ld is '%s' but PHIKD column %ld is '%s': the modes differ "
+                           "(inconsistent generalized coordinates)", path, same[t]->name, t < 2 ? "column" : "row", j + 1,
+                           lab[j] ? lab[j] : "(none)", j + 1, kd->col_labels[j] ? kd->col_labels[j] : "(none)");
+    }
     if ((rc = fs_modes_alloc(ctx, n, h, m)) != FL_EXIT_OK)
         return rc;
     if ((rc = rows_by_box(ctx, kd, path, b, h, m->wd)) || (rc = rows_by_box(ctx, kc, path, b, h, m->wc)) ||

@@ -184,6 +184,7 @@ void fl_eqs_krange(const fl_eqs *e, double *kmin, double *kmax)
 typedef struct cond {
     double mach, vel, rho, qbar, refc;
     const char *set;
+    const char *path;        /* the equations file (whose KHH defines the generalized coordinates)         */
 } cond;
 
 static int need_real(fl_ctx *ctx, const char *path, const fl_matrix *m, const char *key, double *v)
@@ -222,8 +223,15 @@ static int check_cond(fl_ctx *ctx, const char *path, const fl_matrix *m, const c
 /* Check size, field and the labels of m: columns (when cols_are_coords) equal the coordinate labels; rows
  * equal rowlab (when not NULL). */
 static int check_shape(fl_ctx *ctx, const char *path, const fl_matrix *m, size_t nr, size_t nc, bool want_complex,
-                       bool complex_ok, char *const *rowlab, char *const *coords, bool cols_are_coords)
+                       bool complex_ok, char *const *rowlab, char *const *coords, bool cols_are_coords,
+                       const char *coords_path)
 {
+    /* a load file over another coordinate set: say so, naming both files */
+    bool other = coords_path && strcmp(path, coords_path) != 0;
+    if (other && cols_are_coords && m->ncols != nc)
+        return fl_fail(ctx, FL_EXIT_INPUT, "%s: matrix %s has %zu columns, but the equations of motion %s have %zu "
+                       "generalized coordinates: inconsistent generalized coordinates (load equations of other "
+                       "equations?)", path, m->name, m->ncols, coords_path, nc);
     if (m->nrows != nr || m->ncols != nc)
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: matrix %s is %zu x %zu, expected %zu x %zu", path, m->name, m->nrows,
                        m->ncols, nr, nc);
@@ -238,9 +246,9 @@ static int check_shape(fl_ctx *ctx, const char *path, const fl_matrix *m, size_t
     for (size_t j = 0; cols_are_coords && j < nc; j++) {
         const char *l = m->col_labels ? m->col_labels[j] : NULL;
         if (!l || strcmp(l, coords[j]) != 0)
-            return fl_fail(ctx, FL_EXIT_INPUT, "%s: matrix %s column %zu is labelled '%s', the equations of motion "
+            return fl_fail(ctx, FL_EXIT_INPUT, "%s: matrix %s column %zu is labelled '%s', the equations of motion%s%s "
                            "have '%s': the generalized coordinates must be the same in every matrix", path, m->name,
-                           j + 1, l ? l : "(none)", coords[j]);
+                           j + 1, l ? l : "(none)", other ? " " : "", other ? coords_path : "", coords[j]);
     }
     return FL_EXIT_OK;
 }
@@ -317,7 +325,7 @@ static int collect_k(fl_ctx *ctx, const fl_matfile *f, const char *path, const c
         }
         if ((r = check_cond(ctx, path, m, c)) ||
             (r = check_shape(ctx, path, m, nr, which == 4 ? *ncol : n, which >= 3, which >= 3,
-                             rowlab ? rowlab : coords, coords, which != 4)))
+                             rowlab ? rowlab : coords, coords, which != 4, c->path)))
             return r;
         kset *s = kcoll_at(ctx, kc, k);
         if (!s)
@@ -421,14 +429,14 @@ static int read_loads(fl_ctx *ctx, fl_eqs *e, const fl_matfile *f, const char *p
         double mk;
         int r;
         if ((r = need_real(ctx, path, m, "MACH", &mk)) || (r = check_cond(ctx, path, m, c)) ||
-            (r = check_shape(ctx, path, m, nl, n, false, false, e->load_labels, e->labels, true)) ||
+            (r = check_shape(ctx, path, m, nl, n, false, false, e->load_labels, e->labels, true, c->path)) ||
             (r = fl_matrix_copy_real(ctx, m, dst[t])))
             return r;
     }
     const fl_matrix *g = fl_matfile_find(f, "LOAD1G", NULL);
     if (g) {
         int r;
-        if ((r = check_shape(ctx, path, g, nl, 1, false, false, e->load_labels, e->labels, false)) ||
+        if ((r = check_shape(ctx, path, g, nl, 1, false, false, e->load_labels, e->labels, false, c->path)) ||
             (r = fl_matrix_copy_real(ctx, g, &e->load1g)))
             return r;
     }
@@ -551,7 +559,7 @@ int fl_eqs_read(fl_ctx *ctx, const char *path, const char *load_path, fl_interp 
         goto out;
     }
     size_t n = kh->nrows;
-    cond c = {0};
+    cond c = {.path = path};
     if ((r = need_real(ctx, path, kh, "MACH", &c.mach)) || (r = need_real(ctx, path, kh, "VEL", &c.vel)) ||
         (r = need_real(ctx, path, kh, "RHO", &c.rho)) || (r = need_real(ctx, path, kh, "Q", &c.qbar)) ||
         (r = need_real(ctx, path, kh, "REFC", &c.refc)))
@@ -607,7 +615,7 @@ int fl_eqs_read(fl_ctx *ctx, const char *path, const char *load_path, fl_interp 
         }
         double mk;
         if ((r = need_real(ctx, path, mats[t], "MACH", &mk)) || (r = check_cond(ctx, path, mats[t], &c)) ||
-            (r = check_shape(ctx, path, mats[t], n, n, false, false, e->labels, e->labels, true)) ||
+            (r = check_shape(ctx, path, mats[t], n, n, false, false, e->labels, e->labels, true, path)) ||
             (r = fl_matrix_copy_real(ctx, mats[t], dst[t])))
             goto out;
     }

@@ -274,6 +274,16 @@ static long find_label(char *const *l, size_t n, const char *label)
 long fl_matrix_find_row(const fl_matrix *m, const char *label) { return find_label(m->row_labels, m->nrows, label); }
 long fl_matrix_find_col(const fl_matrix *m, const char *label) { return find_label(m->col_labels, m->ncols, label); }
 
+long fl_labels_differ(char *const *a, char *const *b, size_t n)
+{
+    if (!a || !b)
+        return -1;
+    for (size_t i = 0; i < n; i++)
+        if ((a[i] == NULL) != (b[i] == NULL) || (a[i] && strcmp(a[i], b[i]) != 0))
+            return (long)i;
+    return -1;
+}
+
 /* ---------------------------------------------------------------------------------------------------- */
 /* Attributes                                                                                            */
 

@@ -69,6 +69,10 @@ int fl_matrix_copy_col_labels(fl_ctx *ctx, fl_matrix *dst, const fl_matrix *src)
 /* Index of the row/column with exactly this label, or -1. */
 long fl_matrix_find_row(const fl_matrix *m, const char *label);
 long fl_matrix_find_col(const fl_matrix *m, const char *label);
+/* The first of n label pairs that differ where both lists are given: a and b are label arrays (row or column
+ * labels, either may be NULL: nothing to compare); a NULL entry differs from a non-NULL one. -1 when they agree.
+ * For checking that two matrices of a file are over the same generalized coordinates. */
+long fl_labels_differ(char *const *a, char *const *b, size_t n);
 
 /* Attributes: set replaces an existing key. get returns false when the key is absent or of another
  * type (get_real accepts an INT attribute and converts it). */

@@ -100,6 +100,24 @@ int loads_model_build(fl_ctx *ctx, const fl_matfile *f, const char *path, const 
                       const fl_aerobox_set *boxes, loads_model *m);
 void loads_model_free(loads_model *m);
 
+/* The flight condition of the equations of motion (attributes of their MHH; option: OPTION, default 1). */
+typedef struct loads_flight {
+    double mach, vel, rho, qbar, refc;
+    const char *set;         /* SET attribute ("SYM", "ANTI") or NULL; points into the equations file          */
+    int option;
+} loads_flight;
+
+/* The kinds loads accepts (upstream.c): interp or modes for the modal file, dublat-aic or dublat-gaf for the
+ * aerodynamic file. FL_EXIT_INPUT naming path otherwise. */
+int loads_check_modal_kind(fl_ctx *ctx, const fl_matfile *modal, const char *path);
+int loads_check_aero_kind(fl_ctx *ctx, const fl_matfile *aero, const char *path);
+/* The equations of motion eom (path; kind eom or eqmod) for the modal data m built from modal (modal_path):
+ * the flight condition into f, and the generalized coordinates checked against the modal file's (same number,
+ * labels equal or renamed by eom as COORDS says, the same MHH to 1e-9); m->coord takes the equations' labels.
+ * FL_EXIT_INPUT "inconsistent generalized coordinates: ..." naming both files otherwise. */
+int loads_read_eom(fl_ctx *ctx, const fl_matfile *eom, const char *path, const fl_matfile *modal,
+                   const char *modal_path, loads_model *m, loads_flight *f);
+
 /* The gust of the equations of motion (eom's EOMOPT PENETR and GUSTDIR, GUST X0): penetration, direction
  * ('V' +z or 'L' +y of the aerodynamic system; default from the set: SYM vertical, ANTI lateral). */
 typedef struct loads_gust {

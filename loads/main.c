@@ -42,12 +42,6 @@ enum { OPT_BALTOL = FL_OPT_PROGRAM_BASE };
 
 /* ---------------------------------------------------------------------------------------------------- */
 
-typedef struct flight {
-    double mach, vel, rho, qbar, refc;
-    const char *set;
-    int option;
-} flight;
-
 typedef struct kres {
     double k;
     double *lm4, *lm5;           /* nl x n (lm5 NULL at k = 0 when it cannot be formed)            */
@@ -62,7 +56,7 @@ typedef struct job {
     fl_matfile *modal, *aero, *eom, *out;
     loads_model m;
     loads_defs d;
-    flight fc;
+    loads_flight fc;
     bool have_fc;
     double *lm1, *lm2, *lm3;
     kres *kr;
@@ -109,71 +103,6 @@ static double maxabs_c(const double complex *a, size_t n)
 
 /* ---------------------------------------------------------------------------------------------------- */
 /* Equations of motion: flight condition and coordinates                                                 */
-
-static int need_attr(fl_ctx *ctx, const char *path, const fl_matrix *a, const char *key, double *v)
-{
-    if (!fl_matrix_get_real(a, key, v))
-        return fl_fail(ctx, FL_EXIT_INPUT, "%s: matrix %s has no %s attribute (docs/equations-file.md)", path, a->name,
-                       key);
-    return FL_EXIT_OK;
-}
-
-static int read_eom(fl_ctx *ctx, job *j)
-{
-    const char *path = j->opt->eom;
-    fl_matrix *mhh;
-    int rc = fl_matfile_need(ctx, j->eom, path, "MHH", NULL, &mhh);
-    if (rc)
-        return rc;
-    flight *f = &j->fc;
-    int64_t opt = 1;
-    if ((rc = need_attr(ctx, path, mhh, "MACH", &f->mach)) || (rc = need_attr(ctx, path, mhh, "VEL", &f->vel)) ||
-        (rc = need_attr(ctx, path, mhh, "RHO", &f->rho)) || (rc = need_attr(ctx, path, mhh, "Q", &f->qbar)) ||
-        (rc = need_attr(ctx, path, mhh, "REFC", &f->refc)))
-        return rc;
-    if (!(f->vel > 0) || !(f->refc > 0))
-        return fl_fail(ctx, FL_EXIT_INPUT, "%s: VEL and REFC must be positive", path);
-    f->set = fl_matrix_get_str(mhh, "SET");
-    fl_matrix_get_int(mhh, "OPTION", &opt);
-    f->option = (int)opt;
-    j->have_fc = true;
-    /* coordinates: same number, same generalized mass (eom takes interp's MHH as it is); labels either equal
-     * or renamed by eom (rigid-body and control-surface coordinates) */
-    loads_model *m = &j->m;
-    if (mhh->nrows != m->n || mhh->ncols != m->n || !mhh->row_labels)
-        return fl_fail(ctx, FL_EXIT_INPUT, "inconsistent generalized coordinates: %s has %zu coordinates (MHH %zu x "
-                       "%zu), %s has %zu modes", path, mhh->nrows, mhh->nrows, mhh->ncols, j->opt->modal, m->n);
-    const fl_matrix *mm = fl_matfile_find(j->modal, "MHH", NULL);
-    const fl_matrix *coords = fl_matfile_find(j->eom, "COORDS", NULL);
-    double big = 0;
-    for (size_t a = 0; a < m->n * m->n; a++)
-        big = fmax(big, fabs(creal(fl_matrix_get(mhh, a % m->n, a / m->n))));
-    for (size_t c = 0; c < m->n; c++) {
-        const char *le = mhh->row_labels[c];
-        if (!le || !*le)
-            return fl_fail(ctx, FL_EXIT_INPUT, "%s: MHH row %zu has no label", path, c + 1);
-        double type = 0;
-        if (coords && coords->nrows == m->n)
-            type = creal(fl_matrix_get(coords, c, 0));
-        if (strcmp(le, m->coord[c]) && type == 0)
-            return fl_fail(ctx, FL_EXIT_INPUT, "inconsistent generalized coordinates: coordinate %zu is '%s' in %s but "
-                           "'%s' in %s", c + 1, le, path, m->coord[c], j->opt->modal);
-        if (mm && mm->nrows == m->n && mm->ncols == m->n)
-            for (size_t r = 0; r < m->n; r++) {
-                double a = creal(fl_matrix_get(mm, r, c)), b = creal(fl_matrix_get(mhh, r, c));
-                if (fabs(a - b) > 1e-9 * big)
-                    return fl_fail(ctx, FL_EXIT_INPUT, "inconsistent generalized coordinates: MHH(%zu, %zu) = %.10g in "
-                                   "%s but %.10g in %s (equations made from another modal file?)", r + 1, c + 1, b,
-                                   path, a, j->opt->modal);
-            }
-        char *l = fl_strdup(ctx, le);
-        if (!l)
-            return FL_EXIT_NOMEM;
-        free(m->coord[c]);
-        m->coord[c] = l;
-    }
-    return FL_EXIT_OK;
-}
 
 /* Reduced frequencies of the equations at the flight Mach number (those of M4 or QHH), sorted. */
 static int eom_klist(fl_ctx *ctx, job *j, double **kout, size_t *nk)
@@ -685,29 +614,16 @@ static int run(fl_ctx *ctx, const options *opt)
     if ((rc = fl_matfile_set_deck(ctx, j.out, opt->deck, j.deck->hash)) ||
         (rc = fl_matfile_read_upstream(ctx, opt->modal, NULL, j.deck->hash, j.out, &j.modal)))
         goto out;
-    if (!j.modal->kind || (strcmp(j.modal->kind, "interp") && strcmp(j.modal->kind, "modes"))) {
-        rc = fl_fail(ctx, FL_EXIT_INPUT, "%s: is a '%s' file, expected the modal file of interp (or modes)", opt->modal,
-                     j.modal->kind ? j.modal->kind : "(no kind)");
-        goto out;
-    }
-    if ((rc = loads_model_build(ctx, j.modal, opt->modal, j.fm, j.boxes, &j.m)))
+    if ((rc = loads_check_modal_kind(ctx, j.modal, opt->modal)) || (rc = loads_model_build(ctx, j.modal, opt->modal, j.fm, j.boxes, &j.m)))
         goto out;
     if (opt->eom) {
         if ((rc = fl_matfile_read_upstream(ctx, opt->aero, NULL, j.deck->hash, j.out, &j.aero)) ||
             (rc = fl_matfile_read_upstream(ctx, opt->eom, NULL, j.deck->hash, j.out, &j.eom)))
             goto out;
-        if (!j.aero->kind || (strcmp(j.aero->kind, "dublat-aic") && strcmp(j.aero->kind, "dublat-gaf"))) {
-            rc = fl_fail(ctx, FL_EXIT_INPUT, "%s: is a '%s' file, expected dublat's AIC file (kind dublat-aic)", opt->aero,
-                         j.aero->kind ? j.aero->kind : "(no kind)");
+        if ((rc = loads_check_aero_kind(ctx, j.aero, opt->aero)) ||
+            (rc = loads_read_eom(ctx, j.eom, opt->eom, j.modal, opt->modal, &j.m, &j.fc)))
             goto out;
-        }
-        if (!j.eom->kind || (strcmp(j.eom->kind, "eom") && strcmp(j.eom->kind, "eqmod"))) {
-            rc = fl_fail(ctx, FL_EXIT_INPUT, "%s: is a '%s' file, expected the equations of motion (kind eom)", opt->eom,
-                         j.eom->kind ? j.eom->kind : "(no kind)");
-            goto out;
-        }
-        if ((rc = read_eom(ctx, &j)))
-            goto out;
+        j.have_fc = true;
     }
     if ((rc = loads_read_defs(ctx, j.deck, j.fm, &j.m, &j.d)))
         goto out;

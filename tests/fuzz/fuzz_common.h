@@ -11,6 +11,7 @@
 #define FUZZ_COMMON_H
 
 #include <dirent.h>
+#include <stdbool.h>
 #include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -150,6 +151,89 @@ static inline int fuzz_run_deck(const uint8_t *data, size_t size, const char *pr
         with_deck(d);
     fl_deck_free(d);
     return 0;
+}
+
+/* ---- matrix files (docs/format.md) ---------------------------------------------------------------- */
+
+/* Little-endian integer of n bytes at b. */
+static inline uint64_t fuzz_get_le(const uint8_t *b, int n)
+{
+    uint64_t v = 0;
+    for (int i = n - 1; i >= 0; i--)
+        v = v << 8 | b[i];
+    return v;
+}
+
+static inline void fuzz_put_le32(uint8_t *b, uint32_t v)
+{
+    for (int i = 0; i < 4; i++)
+        b[i] = (uint8_t)(v >> (8 * i));
+}
+
+/* Recompute the checksums of a matrix file image in place (docs/format.md sections 3 and 4): the preamble's,
+ * then each record's as far as the record lengths lead. Almost every mutation of a file dies at its CRC-32C;
+ * with this the fuzzer reaches the field parsers and what the programs do with the matrices. */
+static inline void fuzz_fix_crcs(uint8_t *b, size_t n)
+{
+    if (n < 20)
+        return;
+    fuzz_put_le32(b + 16, fl_crc32c(0, b, 16));
+    size_t pos = 20;
+    while (n - pos >= 16) {
+        uint64_t blen = fuzz_get_le(b + pos + 4, 8);
+        if (blen > n - pos - 16)
+            break;
+        size_t rlen = 12 + (size_t)blen;
+        fuzz_put_le32(b + pos + rlen, fl_crc32c(0, b + pos, rlen));
+        pos += rlen + 4;
+    }
+}
+
+/* The magic number that starts every matrix file (docs/format.md 3). */
+static const uint8_t fuzz_flm_magic[8] = {0x89, 'F', 'L', 'M', '\r', '\n', 0x1a, '\n'};
+
+/*
+ * The input of the upstream-file targets (fuzz_upstream_eqs.c, fuzz_upstream_modal.c): a control byte, then
+ * one matrix file, optionally followed by a second one: the second file starts at the first occurrence of the
+ * 8-byte magic number after the first byte of the first file (so a seed is `printf '\001'; cat A.flm B.flm`).
+ * With bit 0 of the control byte set, the checksums of both are recomputed (fuzz_fix_crcs). The files are
+ * written to path[0] and path[1] in the scratch directory ("a.flm", "b.flm"); *second is false when there is
+ * no second file (path[1] is then not written). Returns the control byte, or -1 for an empty input.
+ */
+static inline int fuzz_upstream_files(const uint8_t *data, size_t size, const char *path[2], bool *second)
+{
+    static char p[2][600];
+    if (!p[0][0]) {
+        const char *dir = fuzz_scratch_dir();
+        snprintf(p[0], sizeof p[0], "%s/a.flm", dir);
+        snprintf(p[1], sizeof p[1], "%s/b.flm", dir);
+    }
+    path[0] = p[0];
+    path[1] = p[1];
+    if (size < 1)
+        return -1;
+    unsigned control = data[0];
+    const uint8_t *f = data + 1;
+    size_t n = size - 1, n1 = n;
+    for (size_t i = 1; i + 8 <= n; i++)
+        if (memcmp(f + i, fuzz_flm_magic, 8) == 0) {
+            n1 = i;
+            break;
+        }
+    *second = n1 < n;
+    uint8_t *copy = malloc(n ? n : 1);
+    if (!copy)
+        abort();
+    memcpy(copy, f, n);
+    if (control & 1u) {
+        fuzz_fix_crcs(copy, n1);
+        fuzz_fix_crcs(copy + n1, n - n1);
+    }
+    fuzz_write_file(p[0], copy, n1);
+    if (*second)
+        fuzz_write_file(p[1], copy + n1, n - n1);
+    free(copy);
+    return (int)control;
 }
 
 #endif

@@ -22,6 +22,7 @@
 #include "../../interp/interp_build.h"
 #include "../../interp/interp_cards.h"
 #include "../../interp/interp_struct.h"
+#include "fuzz_interp_struct.h"
 
 /* Structural data made from the deck's grids: mode 1 = plunge + x/10, mode 2 = y^2/100 (basic, T3 and the
  * matching rotations), frequencies 1 and 2 Hz, unit generalized masses. */
@@ -90,18 +91,6 @@ static void check_cards(const interp_cards *c)
             FUZZ_CHECK(isfinite(c->rb[i].x[q]));
 }
 
-static void check_struct(const interp_struct *s)
-{
-    fl_ctx c;
-    fuzz_ctx(&c, "fuzz_interp");
-    FUZZ_CHECK(interp_struct_check(&c, s, "fuzz") == FL_EXIT_OK);
-    fl_ctx_done(&c);
-    for (size_t g = 0; g < s->ngrid; g++)
-        FUZZ_CHECK(interp_struct_grid(s, s->gid[g]) == (long)g);
-    for (size_t k = 0; k < s->nmode; k++)
-        FUZZ_CHECK(interp_struct_mode(s, s->mode[k]) == (long)k);
-}
-
 /* Every matrix of a completed build is finite. */
 static void check_output(const fl_matfile *f)
 {
@@ -168,7 +157,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!rc)
         rc = interp_struct_edit(&c, s, cards, model, bs->origin, (const double(*)[3])bs->t);
     if (!rc)
-        check_struct(s);
+        fuzz_check_interp_struct(s);
     if (!rc && bs->nbox > 0 && bs->nbox <= 400 && s->ngrid <= 400) {
         rc = interp_build(&c, model, bs, cards, s, out);
         if (!rc)

@@ -16,37 +16,6 @@
 
 #include <math.h>
 
-static uint64_t get_le(const uint8_t *b, int n)
-{
-    uint64_t v = 0;
-    for (int i = n - 1; i >= 0; i--)
-        v = v << 8 | b[i];
-    return v;
-}
-
-static void put_le32(uint8_t *b, uint32_t v)
-{
-    for (int i = 0; i < 4; i++)
-        b[i] = (uint8_t)(v >> (8 * i));
-}
-
-/* Recompute the checksums of a file image in place (docs/format.md sections 3 and 4). */
-static void fix_crcs(uint8_t *b, size_t n)
-{
-    if (n < 20)
-        return;
-    put_le32(b + 16, fl_crc32c(0, b, 16));
-    size_t pos = 20;
-    while (n - pos >= 16) {
-        uint64_t blen = get_le(b + pos + 4, 8);
-        if (blen > n - pos - 16)
-            break;
-        size_t rlen = 12 + (size_t)blen;
-        put_le32(b + pos + rlen, fl_crc32c(0, b + pos, rlen));
-        pos += rlen + 4;
-    }
-}
-
 /* Is the deck-hash string of the HEAD record (the 7th string of its body, docs/format.md 4.1) encoded as
  * absent (length 0xFFFFFFFF)? The format allows any header string to be absent, and an absent deck hash
  * reads as "" like an empty one, which the writer then encodes as length 0: the one field with two
@@ -57,7 +26,7 @@ static bool deck_hash_absent(const uint8_t *b, size_t n)
     for (int k = 0; k < 7; k++) {
         if (n < 4 || pos > n - 4)
             return false;
-        uint64_t len = get_le(b + pos, 4);
+        uint64_t len = fuzz_get_le(b + pos, 4);
         if (k == 6)
             return len == 0xFFFFFFFFu;
         pos += 4 + (len == 0xFFFFFFFFu ? 0 : (size_t)len);
@@ -180,7 +149,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort();
     memcpy(file, data + 1, n);
     if (control & 1u)
-        fix_crcs(file, n);
+        fuzz_fix_crcs(file, n);
     fuzz_write_file(in_path, file, n);
     free(file);
 

@@ -179,7 +179,7 @@ check "no C3 in the equations: exit 3" "[ $rc -eq 3 ] && grep -q 'no gust column
 "$R" "$D/dryden.bdf" "$T/eom.flm" "$T/badloads.flm" -o "$T/x.flm" >/dev/null 2>"$T/e4"
 rc=$?
 check "load columns not the coordinates: exit 3" \
-    "[ $rc -eq 3 ] && grep -q \"column 1 is labelled 'y', the equations of motion have 'x'\" '$T/e4'"
+    "[ $rc -eq 3 ] && grep -q \"badloads.flm: matrix LM1 column 1 is labelled 'y', the equations of motion $T/eom.flm have 'x'\" '$T/e4'"
 "$R" "$D/dryden.bdf" "$T/eom.flm" "$T/loads.flm" -o "$T/x.flm" --pair "X,NOPE" >/dev/null 2>"$T/e5"
 rc=$?
 check "unknown --pair label: exit 2" "[ $rc -eq 2 ] && grep -q \"unknown: 'NOPE'\" '$T/e5'"
