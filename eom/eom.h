@@ -142,6 +142,18 @@ typedef struct eom_coords {
  * path and what was expected otherwise. */
 int eom_check_modal_kind(fl_ctx *ctx, const fl_matfile *modal, const char *path);
 int eom_check_aero_kind(fl_ctx *ctx, const fl_matfile *aero, const char *path, int option);
+/* The reduced frequencies of matrix `name` (QHH for option 1, AJJ) of the aerodynamic file f (path) at the flight
+ * Mach number cond->mach (1e-6), sorted and unique; REFC, where given, must be cond->refc. *kf (owned, *nk
+ * values). FL_EXIT_INPUT naming the Mach numbers the file has when there are none. */
+int eom_aero_klist(fl_ctx *ctx, const fl_matfile *f, const char *path, const char *name, const eom_cond *cond,
+                   double **kf, size_t *nk);
+/* The rows (and, with cols, the columns) of the aerodynamic matrix m of aero_path are the coordinates of the
+ * modal file (co->up_label, co->n of them): "inconsistent generalized coordinates" naming both files otherwise. */
+int eom_check_coord_labels(fl_ctx *ctx, const char *aero_path, const char *modal_path, const eom_coords *co,
+                           const fl_matrix *m, bool cols);
+/* The rows (rows) or columns of m are the deck's boxes in order ("box ID", when labelled). */
+int eom_check_box_labels(fl_ctx *ctx, const char *aero_path, const char *deck_path, const fl_aerobox_set *boxes,
+                         const fl_matrix *m, bool rows);
 
 /* Take the coordinates from the interp (or modes) file: MHH, KHH (required), FREQ, MODETYPE (optional);
  * rename the EOMRB coordinates and the control-surface modes (CSMODE labels of the deck). */

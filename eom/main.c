@@ -149,74 +149,6 @@ static int add_complex(fl_ctx *ctx, job *j, const char *name, size_t ncols, cons
 /* ---------------------------------------------------------------------------------------------------- */
 /* Aerodynamic file: the matrices at the flight Mach number                                              */
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* Reduced frequencies of matrix `name` at the flight Mach number (sorted, unique). */
-static int collect_k(fl_ctx *ctx, job *j, const char *name)
-{
-    const fl_matfile *f = j->aero;
-    const char *path = j->opt->aero;
-    size_t cnt = 0;
-    for (size_t i = 0; i < f->nmats; i++)
-        cnt += !strcmp(f->mats[i]->name, name);
-    if (!(j->kf = fl_calloc(ctx, cnt, sizeof *j->kf)))
-        return FL_EXIT_NOMEM;
-    double *other = fl_calloc(ctx, cnt + 1, sizeof *other);
-    size_t nother = 0;
-    if (!other)
-        return FL_EXIT_NOMEM;
-    for (size_t i = 0; i < f->nmats; i++) {
-        const fl_matrix *m = f->mats[i];
-        double mach, k;
-        if (strcmp(m->name, name))
-            continue;
-        if (!fl_matrix_get_real(m, "MACH", &mach) || !fl_matrix_get_real(m, "KFREQ", &k)) {
-            free(other);
-            return fl_fail(ctx, FL_EXIT_INPUT, "%s: matrix %s (record %zu) lacks the MACH or KFREQ attribute", path, name,
-                           i + 1);
-        }
-        if (fabs(mach - j->cond.mach) > 1e-6) {
-            size_t q = 0;
-            while (q < nother && fabs(other[q] - mach) > 1e-6)
-                q++;
-            if (q == nother)
-                other[nother++] = mach;
-            continue;
-        }
-        double refc;
-        if (fl_matrix_get_real(m, "REFC", &refc) && fabs(refc - j->cond.refc) > 1e-9 * j->cond.refc) {
-            free(other);
-            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s at k = %g has REFC = %g but the deck's AERO REFC is %g: the "
-                           "reduced frequencies would mean other frequencies", path, name, k, refc, j->cond.refc);
-        }
-        j->kf[j->nk++] = k;
-    }
-    if (j->nk == 0) {
-        /* name the Mach numbers the file has */
-        qsort(other, nother, sizeof *other, cmp_double);
-        char list[200] = "none";
-        size_t len = 0;
-        for (size_t q = 0; q < nother && len + 40 < sizeof list; q++)
-            len += (size_t)snprintf(list + len, sizeof list - len, "%s%g", q ? ", " : "", other[q]);
-        if (nother > 0 && len + 40 >= sizeof list)
-            snprintf(list + len, sizeof list - len, ", ...");
-        free(other);
-        return fl_fail(ctx, FL_EXIT_INPUT, "%s: no %s at the flight Mach number %g (the file has Mach %s): eom does not "
-                       "interpolate in Mach", path, name, j->cond.mach, list);
-    }
-    free(other);
-    qsort(j->kf, j->nk, sizeof *j->kf, cmp_double);
-    for (size_t i = 1; i < j->nk; i++)
-        if (j->kf[i] - j->kf[i - 1] <= 1e-12 * fmax(1.0, j->kf[i]))
-            return fl_fail(ctx, FL_EXIT_INPUT, "%s: two %s matrices at MACH = %g, KFREQ = %g", path, name, j->cond.mach,
-                           j->kf[i]);
-    return FL_EXIT_OK;
-}
-
 /* The requested k range [KMIN, KMAX] must lie within the tabulated one. */
 static int check_k_range(fl_ctx *ctx, const job *j)
 {
@@ -235,44 +167,6 @@ static const char *sel_of(char *buf, size_t len, double mach, double k)
 {
     snprintf(buf, len, "MACH=%.17g,KFREQ=%.17g", mach, k);
     return buf;
-}
-
-/* Check that an aero matrix's rows/columns are the coordinates. */
-static int check_coord_labels(fl_ctx *ctx, const job *j, const fl_matrix *m, bool cols)
-{
-    size_t n = j->co.n;
-    if (m->nrows != n || (cols && m->ncols != n))
-        return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s is %zu x %zu but %s has %zu generalized coordinates: "
-                       "inconsistent generalized coordinates", j->opt->aero, m->name, m->nrows, m->ncols,
-                       j->opt->modal, n);
-    for (size_t i = 0; i < n; i++) {
-        const char *r = m->row_labels ? m->row_labels[i] : NULL;
-        const char *c = cols && m->col_labels ? m->col_labels[i] : NULL;
-        if (!r || strcmp(r, j->co.up_label[i]) || (cols && (!c || strcmp(c, j->co.up_label[i]))))
-            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s coordinate %zu is labelled '%s' but %s has '%s': inconsistent "
-                           "generalized coordinates between the upstream files", j->opt->aero, m->name, i + 1,
-                           r ? r : "(none)", j->opt->modal, j->co.up_label[i]);
-    }
-    return FL_EXIT_OK;
-}
-
-/* Box order of the aero file (columns of QHJ, rows of AJJ) must be the deck's. */
-static int check_box_labels(fl_ctx *ctx, const job *j, const fl_matrix *m, bool rows)
-{
-    size_t nb = j->boxes->nbox, have = rows ? m->nrows : m->ncols;
-    char **lab = rows ? m->row_labels : m->col_labels;
-    if (have != nb)
-        return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s has %zu boxes but the deck %s has %zu", j->opt->aero, m->name, have,
-                       j->opt->deck, nb);
-    for (size_t i = 0; i < nb; i++) {
-        char want[48];
-        snprintf(want, sizeof want, "box %lld", (long long)j->boxes->box[i].id);
-        if (lab && (!lab[i] || strcmp(lab[i], want)))
-            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s box %zu is '%s' but the deck's box %zu is %s: the aerodynamic "
-                           "file was made from other boxes", j->opt->aero, m->name, i + 1, lab[i] ? lab[i] : "(none)",
-                           i + 1, want);
-    }
-    return FL_EXIT_OK;
 }
 
 /* Option 1: QHH and the gust column from dublat-gaf. */
@@ -295,7 +189,7 @@ static int option1(fl_ctx *ctx, job *j)
         double k = j->kf[ik];
         fl_matrix *q;
         if ((rc = fl_matfile_need(ctx, j->aero, j->opt->aero, "QHH", sel_of(sel, sizeof sel, j->cond.mach, k), &q)) ||
-            (rc = check_coord_labels(ctx, j, q, true)))
+            (rc = eom_check_coord_labels(ctx, j->opt->aero, j->opt->modal, &j->co, q, true)))
             goto out;
         for (size_t c = 0; c < n; c++)
             for (size_t r = 0; r < n; r++)
@@ -304,7 +198,7 @@ static int option1(fl_ctx *ctx, job *j)
         if (!j->setup.penetration) {
             fl_matrix *qhj;
             if ((rc = fl_matfile_need(ctx, j->aero, j->opt->aero, "QHJ", sel, &qhj)) ||
-                (rc = check_coord_labels(ctx, j, qhj, false)) || (rc = check_box_labels(ctx, j, qhj, false)))
+                (rc = eom_check_coord_labels(ctx, j->opt->aero, j->opt->modal, &j->co, qhj, false)) || (rc = eom_check_box_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, qhj, false)))
                 goto out;
             for (size_t r = 0; r < n; r++) {
                 double complex s = 0;
@@ -316,7 +210,7 @@ static int option1(fl_ctx *ctx, job *j)
             fl_matrix *qhg;
             double x0d = 0;
             if ((rc = fl_matfile_need(ctx, j->aero, j->opt->aero, "QHG", sel, &qhg)) ||
-                (rc = check_coord_labels(ctx, j, qhg, false)))
+                (rc = eom_check_coord_labels(ctx, j->opt->aero, j->opt->modal, &j->co, qhg, false)))
                 goto out;
             if (qhg->ncols != 2) {
                 rc = fl_fail(ctx, FL_EXIT_INPUT, "%s: QHG at k = %g has %zu columns, expected 2 (vertical, lateral)",
@@ -343,7 +237,7 @@ static int factor_ajj(fl_ctx *ctx, job *j, double k, fl_lu *lu)
     fl_matrix *a;
     int rc;
     if ((rc = fl_matfile_need(ctx, j->aero, j->opt->aero, "AJJ", sel_of(sel, sizeof sel, j->cond.mach, k), &a)) ||
-        (rc = check_box_labels(ctx, j, a, true)) || (rc = check_box_labels(ctx, j, a, false)))
+        (rc = eom_check_box_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, a, true)) || (rc = eom_check_box_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, a, false)))
         return rc;
     if (a->field != FL_COMPLEX || a->storage != FL_DENSE)
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: AJJ at k = %g is not a dense complex matrix", j->opt->aero, k);
@@ -933,7 +827,8 @@ static int run(fl_ctx *ctx, const options *opt)
             goto done;
     }
     /* aerodynamic matrices */
-    if ((rc = collect_k(ctx, &j, j.setup.option == 1 ? "QHH" : "AJJ")) || (rc = check_k_range(ctx, &j)))
+    if ((rc = eom_aero_klist(ctx, j.aero, opt->aero, j.setup.option == 1 ? "QHH" : "AJJ", &j.cond, &j.kf, &j.nk)) ||
+        (rc = check_k_range(ctx, &j)))
         goto done;
     if (!(j.qhh = fl_calloc(ctx, j.nk * n * n, sizeof *j.qhh)) || !(j.c3 = fl_calloc(ctx, j.nk * n, sizeof *j.c3))) {
         rc = FL_EXIT_NOMEM;

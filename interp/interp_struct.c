@@ -279,6 +279,14 @@ int interp_struct_read_modes(fl_ctx *ctx, const char *path, const char *deck_has
         if (phig->col_labels && phig->col_labels[k])
             sscanf(phig->col_labels[k], "mode %lld", &mno);
         s->mode[k] = mno;
+        /* as for a punch or .f06 file (fuzz findings F7, F9): one column per mode, else the mode look-ups
+         * (MODEDEL, EOMRB, CSMODE) would find the first only */
+        for (size_t q = 0; q < k; q++)
+            if (s->mode[q] == mno) {
+                rc = fl_fail(ctx, FL_EXIT_INPUT, "%s: PHIG columns %zu and %zu are both mode %lld", path, q + 1, k + 1,
+                             mno);
+                goto done;
+            }
     }
     for (size_t i = 0; i < phig->nrows; i++) {
         if (rowc[i] < 0)

@@ -13,7 +13,9 @@
  *   loads     loads_check_modal_kind, loads_model_build; with a second file loads_read_eom (flight condition
  *             and the coordinates of the equations checked against the modal file's)
  *   eom       eom_check_modal_kind, eom_coords_read, eom_boxmodes_read (PHIKD/PHIKC/PHIKS or PHIJ); with a
- *             second file eom_check_aero_kind and eom_force_points (SKJ, D2JK of the aerodynamic file)
+ *             second file eom_check_aero_kind, eom_aero_klist of QHH and AJJ with their coordinates and boxes
+ *             checked at every k (eom_check_coord_labels, eom_check_box_labels), and eom_force_points (SKJ,
+ *             D2JK of the aerodynamic file)
  *   dublat    dublat_modes_from_interp (PHIKD, PHIKC, PHIKS) or dublat_modes_from_matrix (PHIJ)
  *   flexstab  fs_modes_from_interp (PHIKD, PHIKC, PHIKS, KHH, MHH)
  * Invariants beyond the sanitizers: a refusal has a documented exit code (never "internal error") and a
@@ -140,6 +142,46 @@ static void run_loads(const fixed *fx, const fl_matfile *f, const char *path, co
     fl_ctx_done(&ctx);
 }
 
+/* eom's reading of the aerodynamic file: the reduced frequencies of QHH (option 1) and AJJ (2, 3) at the flight
+ * Mach number, and at each the coordinates (QHH, QHJ, QHG) and boxes (AJJ, QHJ) checked as option1/option2 do. */
+static int run_eom_aero(fl_ctx *ctx, const fixed *fx, const fl_matfile *aero, const char *aero_path,
+                        const char *modal_path, const eom_coords *co)
+{
+    static const char *const names[2] = {"QHH", "AJJ"};
+    for (int t = 0; t < 2; t++) {
+        if (!fl_matfile_find(aero, names[t], NULL))
+            continue;
+        double *kf = NULL;
+        size_t nk = 0;
+        int r = eom_aero_klist(ctx, aero, aero_path, names[t], &fx->cond, &kf, &nk);
+        if (!r) {
+            FUZZ_CHECK(nk > 0);
+            for (size_t i = 0; i < nk; i++)
+                FUZZ_CHECK(isfinite(kf[i]) && (i == 0 || kf[i] > kf[i - 1]));
+        }
+        for (size_t i = 0; !r && i < nk; i++) {
+            char sel[96];
+            snprintf(sel, sizeof sel, "MACH=%.17g,KFREQ=%.17g", fx->cond.mach, kf[i]);
+            const fl_matrix *m = fl_matfile_find(aero, names[t], sel);
+            FUZZ_CHECK(m != NULL);   /* the k list came from these matrices */
+            if (t == 0) {
+                const fl_matrix *qhj = fl_matfile_find(aero, "QHJ", sel), *qhg = fl_matfile_find(aero, "QHG", sel);
+                r = eom_check_coord_labels(ctx, aero_path, modal_path, co, m, true);
+                if (!r && qhj && !(r = eom_check_coord_labels(ctx, aero_path, modal_path, co, qhj, false)))
+                    r = eom_check_box_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, qhj, false);
+                if (!r && qhg)
+                    r = eom_check_coord_labels(ctx, aero_path, modal_path, co, qhg, false);
+            } else if (!(r = eom_check_box_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, m, true))) {
+                r = eom_check_box_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, m, false);
+            }
+        }
+        free(kf);
+        if (r)
+            return r;
+    }
+    return FL_EXIT_OK;
+}
+
 static void run_eom(const fixed *fx, const fl_matfile *f, const char *path, const fl_matfile *aero,
                     const char *aero_path)
 {
@@ -169,6 +211,8 @@ static void run_eom(const fixed *fx, const fl_matfile *f, const char *path, cons
                 if (aero) {
                     size_t nmoved = 0;
                     r = eom_check_aero_kind(&ctx, aero, aero_path, fx->setup.option);
+                    if (!r)
+                        r = run_eom_aero(&ctx, fx, aero, aero_path, path, &co);
                     if (!r)
                         r = eom_force_points(&ctx, aero, aero_path, fx->cond.mach, fx->boxes, &bm, &nmoved);
                     if (!r)

@@ -73,6 +73,17 @@ seed $d bah_interp.fix 001 $B/interp.flm
 seed $d bah_interp_eom.fix 001 $B/interp.flm $B/eom.flm
 seed $d bah_interp_other_eom.fix 001 $B/interp.flm cases/ar100-theodorsen/ref/eom.flm
 seed $d bah_modes_eom.fix 001 $B/modes.flm $B/eom.flm
+# a small AIC file of the BAH wing: dublat's AJJ at two reduced frequencies, SKJ and D2JK at the first (exported
+# and imported again)
+for m in AJJ:0.02 AJJ:0.1 SKJ:0.02 D2JK:0.02; do
+    k=${m#*:} m=${m%:*}
+    "$F" export $B/aic.flm $m --where KFREQ=$k --to mm -o "$tmp/$m.mtx"
+    app=""
+    [ -f "$tmp/aic.flm" ] && app="--append $tmp/aic.flm"
+    SOURCE_DATE_EPOCH=1800000000 "$F" import --from mm "$tmp/$m.mtx" --name $m $app -o "$tmp/aic.flm" --kind dublat-aic \
+        --attr MACH=0.62 --attr KFREQ=$k --attr REFC=131.232 --attr SYMXZ=1 --attr SYMXY=0 >/dev/null
+done
+seed $d bah_interp_aic.fix 001 $B/interp.flm "$tmp/aic.flm"
 seed $d transport_modes.fix 001 cases/transport-lateral/ref/modes.flm
 seed $d supersonic_modes.fix 001 cases/supersonic-wing/ref/modes.flm
 echo "$d: $(ls "$C/$d" | wc -l) seeds"
