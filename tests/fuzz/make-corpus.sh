@@ -82,15 +82,10 @@ done
 # a newer minor version with an unknown record (reads) and a newer major version (refused)
 /usr/bin/python3 - "$tmp/m/real_dense_labels.flm" "$C/fuzz_matfile" <<'PY'
 import struct, sys
+sys.path.insert(0, 'tests/fuzz')
+from flm_crc import crc32c
 src, out = sys.argv[1], sys.argv[2]
 b = bytearray(open(src, 'rb').read())
-def crc32c(data):
-    crc = 0xFFFFFFFF
-    for x in data:
-        crc ^= x
-        for _ in range(8):
-            crc = (crc >> 1) ^ (0x82F63B78 if crc & 1 else 0)
-    return crc ^ 0xFFFFFFFF
 minor = bytearray(b); minor[10:12] = struct.pack('<H', 3)
 endf = minor.rfind(b'ENDF')
 extra = b'XTRA' + struct.pack('<Q', 5) + b'hello'
@@ -188,4 +183,5 @@ if os.path.exists(pch):
     open(C + '/fuzz_interp/small_pch.bdf', 'w').write(small + '$$PCH\n' + open(pch).read())
 PY
 
+sh tests/fuzz/make-corpus-upstream.sh >/dev/null   # fuzz_upstream_eqs, fuzz_upstream_modal
 for d in "$C"/*; do echo "$(basename "$d"): $(ls "$d" | wc -l) seeds"; done

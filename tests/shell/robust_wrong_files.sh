@@ -28,14 +28,9 @@ head -c 300 "$T/good.flm" >"$T/cut.flm"
 : >"$T/empty.flm"
 /usr/bin/python3 - "$T/good.flm" "$T/major.flm" <<'PY'
 import struct, sys
+sys.path.insert(0, 'tests/fuzz')
+from flm_crc import crc32c
 b = bytearray(open(sys.argv[1], 'rb').read())
-def crc32c(data):
-    crc = 0xFFFFFFFF
-    for x in data:
-        crc ^= x
-        for _ in range(8):
-            crc = (crc >> 1) ^ (0x82F63B78 if crc & 1 else 0)
-    return crc ^ 0xFFFFFFFF
 b[8:10] = struct.pack('<H', 2)
 b[16:20] = struct.pack('<I', crc32c(b[:16]))
 open(sys.argv[2], 'wb').write(b)
@@ -149,23 +144,13 @@ expect_line 3 "^flexstab: $T/khh_swapped.flm: KHH row 1 is 'mode 4' but PHIKD co
     "$FL_BIN/flexstab" tests/data/flexstab/rect_sub.bdf "$T/khh_swapped.flm" -o "$T/x.flm"
 # a modes file whose PHIG has one mode number twice (fuzz finding F9: interp took both columns as one mode)
 /usr/bin/python3 - cases/bah/ref/modes.flm "$T/mtwice.flm" <<'PY'
-import struct, sys
+import sys
+sys.path.insert(0, 'tests/fuzz')
+from flm_crc import fix_crcs
 b = bytearray(open(sys.argv[1], 'rb').read())
-def crc32c(data):
-    crc = 0xFFFFFFFF
-    for x in data:
-        crc ^= x
-        for _ in range(8):
-            crc = (crc >> 1) ^ (0x82F63B78 if crc & 1 else 0)
-    return crc ^ 0xFFFFFFFF
 i = b.find(b'mode 6')          # the first: a column label of PHIG (record 2, after GEOM)
 b[i:i + 6] = b'mode 2'
-pos = 20                        # record checksums (docs/format.md 3, 4)
-while len(b) - pos >= 16:
-    n = 12 + struct.unpack('<Q', b[pos + 4:pos + 12])[0]
-    b[pos + n:pos + n + 4] = struct.pack('<I', crc32c(b[pos:pos + n]))
-    pos += n + 4
-open(sys.argv[2], 'wb').write(b)
+open(sys.argv[2], 'wb').write(fix_crcs(b))
 PY
 expect 3 "^interp: $T/mtwice.flm: PHIG columns 2 and 6 are both mode 2$" \
     "a modes file with one mode number twice: exit 3, names file, columns and mode" -- \
