@@ -174,6 +174,13 @@ int eom_coords_read(fl_ctx *ctx, const fl_matfile *f, const char *path, const fl
             fl_warn(ctx, "%s: %s is a rigid-body mode not named by an EOMRB card: no gravity term is formed for it", path,
                     c->up_label[i]);
     }
+    /* the renamed coordinates must stay distinct: the readers of the equations refuse two equal labels */
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < i; j++)
+            if (!strcmp(c->label[i], c->label[j]))
+                return fl_fail(ctx, FL_EXIT_INPUT, "%s: coordinates %zu ('%s') and %zu ('%s') are both labelled '%s' "
+                               "after the EOMRB and CSMODE renaming: the labels of the equations must be unique", path,
+                               j + 1, c->up_label[j], i + 1, c->up_label[i], c->label[i]);
     return FL_EXIT_OK;
 nomem:
     return ctx->status ? ctx->status : FL_EXIT_NOMEM;

@@ -70,6 +70,10 @@ int loads_read_eom(fl_ctx *ctx, const fl_matfile *eom, const char *path, const f
         const char *le = mhh->row_labels[c];
         if (!le || !*le)
             return fl_fail(ctx, FL_EXIT_INPUT, "%s: MHH row %zu has no label", path, c + 1);
+        for (size_t q = 0; q < c; q++)   /* the load equations' columns: their readers refuse two equal labels */
+            if (!strcmp(mhh->row_labels[q], le))
+                return fl_fail(ctx, FL_EXIT_INPUT, "%s: MHH rows %zu and %zu have the same label '%s'", path, q + 1,
+                               c + 1, le);
         double type = 0;
         if (coords && coords->nrows == m->n)
             type = creal(fl_matrix_get(coords, c, 0));

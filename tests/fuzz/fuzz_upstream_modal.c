@@ -131,8 +131,11 @@ static void run_loads(const fixed *fx, const fl_matfile *f, const char *path, co
             r = loads_read_eom(&ctx, eomf, eom_path, f, path, &m, &fc);
             if (!r) {
                 FUZZ_CHECK(fc.vel > 0 && fc.refc > 0 && isfinite(fc.mach) && isfinite(fc.qbar));
-                for (size_t c = 0; c < n; c++)
+                for (size_t c = 0; c < n; c++) {
                     FUZZ_CHECK(m.coord[c] && m.coord[c][0]);
+                    for (size_t d = 0; d < c; d++)
+                        FUZZ_CHECK(strcmp(m.coord[c], m.coord[d]) != 0);
+                }
             }
         }
     }

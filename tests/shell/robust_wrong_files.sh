@@ -155,4 +155,15 @@ PY
 expect 3 "^interp: $T/mtwice.flm: PHIG columns 2 and 6 are both mode 2$" \
     "a modes file with one mode number twice: exit 3, names file, columns and mode" -- \
     "$FL_BIN/interp" cases/bah/bah.bdf "$T/mtwice.flm" -o "$T/x.flm"
+# eom: a coordinate whose label is the name EOMRB gives another one (the equations would have two 'plunge')
+/usr/bin/python3 - cases/bah/ref/interp.flm "$T/plunge.flm" <<'PY'
+import sys
+sys.path.insert(0, 'tests/fuzz')
+from flm_crc import fix_crcs
+b = bytearray(open(sys.argv[1], 'rb').read()).replace(b'mode 3', b'plunge')   # every label of mode 3
+open(sys.argv[2], 'wb').write(fix_crcs(b))
+PY
+expect_line 3 "^eom: $T/plunge.flm: coordinates 1 \('plunge'\) and 10 \('mode 101'\) are both labelled 'plunge' after the EOMRB and CSMODE renaming" \
+    "eom: two coordinates with one label after the EOMRB renaming: exit 3" -- \
+    "$FL_BIN/eom" cases/bah/bah.bdf "$T/plunge.flm" $B/aic.flm -o "$T/x.flm"
 exit 0
