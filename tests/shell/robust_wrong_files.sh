@@ -2,8 +2,10 @@
 # tests/shell/robust_wrong_files.sh - the wrong file given to a program (flmat here; the library checks
 # behind it, fl_matfile_read_upstream, are tested in tests/unit/test_robust_matfile.c): a deck, a
 # directory, an empty file, a missing file, a truncated matrix file, a newer major format version,
-# a matrix file given to an importer of text formats. Each must be refused with the documented exit code
-# (3 input, 4 I/O) and one message that names the file and says what was expected.
+# a matrix file given to an importer of text formats; and (session 4) paired upstream files over different
+# generalized-coordinate sets (rha, ths, eqmod, loads, dublat --gaf, flexstab), labels made ambiguous (interp,
+# eom, loads: fuzz finding F9 and its review, docs/robustness.md). Each must be refused with the documented exit
+# code (3 input, 4 I/O) and one message that names the file(s) and says what was expected.
 set -u
 : "${FL_BIN:?}" "${FL_TMP:?}"
 flmat=$FL_BIN/flmat
@@ -166,4 +168,15 @@ PY
 expect_line 3 "^eom: $T/plunge.flm: coordinates 1 \('plunge'\) and 10 \('mode 101'\) are both labelled 'plunge' after the EOMRB and CSMODE renaming" \
     "eom: two coordinates with one label after the EOMRB renaming: exit 3" -- \
     "$FL_BIN/eom" cases/bah/bah.bdf "$T/plunge.flm" $B/aic.flm -o "$T/x.flm"
+# loads: equations with two coordinates of one label (mode 4 relabelled mode 3 throughout)
+/usr/bin/python3 - $B/eom.flm "$T/eomdup.flm" <<'PY'
+import sys
+sys.path.insert(0, 'tests/fuzz')
+from flm_crc import fix_crcs
+b = bytearray(open(sys.argv[1], 'rb').read()).replace(b'mode 4', b'mode 3')
+open(sys.argv[2], 'wb').write(fix_crcs(b))
+PY
+expect_line 3 "^loads: $T/eomdup.flm: MHH rows 1 and 2 have the same label 'mode 3'$" \
+    "loads: equations with two coordinates of one label: exit 3" -- \
+    "$FL_BIN/loads" cases/bah/bah.bdf $B/interp.flm $B/aic.flm "$T/eomdup.flm" -o "$T/x.flm"
 exit 0
