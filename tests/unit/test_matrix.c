@@ -366,12 +366,27 @@ static void test_finite(void **state)
     fl_ctx_done(&ctx);
 }
 
+/* fl_labels_differ: the first differing pair where both lists exist; NULL entries differ from labels. */
+static void test_labels_differ(void **state)
+{
+    (void)state;
+    char *a[] = {"mode 3", "mode 4", "mode 5"}, *b[] = {"mode 3", "mode 4", "mode 5"};
+    char *c[] = {"mode 3", "mode 5", "mode 4"}, *d[] = {"mode 3", NULL, "mode 5"};
+    assert_int_equal(fl_labels_differ(a, b, 3), -1);
+    assert_int_equal(fl_labels_differ(a, c, 3), 1);
+    assert_int_equal(fl_labels_differ(c, a, 2), 1);
+    assert_int_equal(fl_labels_differ(a, d, 3), 1);
+    assert_int_equal(fl_labels_differ(d, d, 3), -1);     /* unlabelled in both: nothing to compare */
+    assert_int_equal(fl_labels_differ(a, NULL, 3), -1);  /* one matrix unlabelled: nothing to compare */
+    assert_int_equal(fl_labels_differ(a, c, 1), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dense_basics), cmocka_unit_test(test_sparse_access), cmocka_unit_test(test_check_sparse),
         cmocka_unit_test(test_labels),       cmocka_unit_test(test_attributes),    cmocka_unit_test(test_copy),
-        cmocka_unit_test(test_conversions),  cmocka_unit_test(test_finite),
+        cmocka_unit_test(test_conversions),  cmocka_unit_test(test_finite),      cmocka_unit_test(test_labels_differ),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
