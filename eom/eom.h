@@ -151,9 +151,6 @@ int eom_aero_klist(fl_ctx *ctx, const fl_matfile *f, const char *path, const cha
  * modal file (co->up_label, co->n of them): "inconsistent generalized coordinates" naming both files otherwise. */
 int eom_check_coord_labels(fl_ctx *ctx, const char *aero_path, const char *modal_path, const eom_coords *co,
                            const fl_matrix *m, bool cols);
-/* The rows (rows) or columns of m are the deck's boxes in order ("box ID", when labelled). */
-int eom_check_box_labels(fl_ctx *ctx, const char *aero_path, const char *deck_path, const fl_aerobox_set *boxes,
-                         const fl_matrix *m, bool rows);
 
 /* Take the coordinates from the interp (or modes) file: MHH, KHH (required), FREQ, MODETYPE (optional);
  * rename the EOMRB coordinates and the control-surface modes (CSMODE labels of the deck). */

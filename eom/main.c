@@ -198,7 +198,7 @@ static int option1(fl_ctx *ctx, job *j)
         if (!j->setup.penetration) {
             fl_matrix *qhj;
             if ((rc = fl_matfile_need(ctx, j->aero, j->opt->aero, "QHJ", sel, &qhj)) ||
-                (rc = eom_check_coord_labels(ctx, j->opt->aero, j->opt->modal, &j->co, qhj, false)) || (rc = eom_check_box_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, qhj, false)))
+                (rc = eom_check_coord_labels(ctx, j->opt->aero, j->opt->modal, &j->co, qhj, false)) || (rc = fl_aerobox_check_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, qhj, false)))
                 goto out;
             for (size_t r = 0; r < n; r++) {
                 double complex s = 0;
@@ -237,7 +237,7 @@ static int factor_ajj(fl_ctx *ctx, job *j, double k, fl_lu *lu)
     fl_matrix *a;
     int rc;
     if ((rc = fl_matfile_need(ctx, j->aero, j->opt->aero, "AJJ", sel_of(sel, sizeof sel, j->cond.mach, k), &a)) ||
-        (rc = eom_check_box_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, a, true)) || (rc = eom_check_box_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, a, false)))
+        (rc = fl_aerobox_check_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, a, true)) || (rc = fl_aerobox_check_labels(ctx, j->opt->aero, j->opt->deck, j->boxes, a, false)))
         return rc;
     if (a->field != FL_COMPLEX || a->storage != FL_DENSE)
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: AJJ at k = %g is not a dense complex matrix", j->opt->aero, k);

@@ -116,21 +116,3 @@ int eom_check_coord_labels(fl_ctx *ctx, const char *aero_path, const char *modal
     return FL_EXIT_OK;
 }
 
-int eom_check_box_labels(fl_ctx *ctx, const char *aero_path, const char *deck_path, const fl_aerobox_set *boxes,
-                         const fl_matrix *m, bool rows)
-{
-    size_t nb = boxes->nbox, have = rows ? m->nrows : m->ncols;
-    char **lab = rows ? m->row_labels : m->col_labels;
-    if (have != nb)
-        return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s has %zu boxes but the deck %s has %zu", aero_path, m->name, have,
-                       deck_path, nb);
-    for (size_t i = 0; i < nb; i++) {
-        char want[48];
-        snprintf(want, sizeof want, "box %lld", (long long)boxes->box[i].id);
-        if (lab && (!lab[i] || strcmp(lab[i], want)))
-            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s box %zu is '%s' but the deck's box %zu is %s: the aerodynamic "
-                           "file was made from other boxes", aero_path, m->name, i + 1, lab[i] ? lab[i] : "(none)",
-                           i + 1, want);
-    }
-    return FL_EXIT_OK;
-}

@@ -46,6 +46,7 @@
 #include "fl_msg.h"
 #include "fl_deck.h"
 #include "fl_cards.h"
+#include "fl_matrix.h"
 
 /* What a j-set element is (docs/dublat.md "Bodies"): a CAERO1 lifting box, a slender-body element of a
  * CAERO2 body moving along z or y, or an interference panel on a CAERO2 body's interference tube. */
@@ -163,5 +164,11 @@ int fl_aerobox_divisions(fl_ctx *ctx, const fl_card *c, const fl_model *m, size_
 /* Aero-system position / vector -> basic. */
 void fl_aerobox_point_to_basic(const fl_aerobox_set *s, const double xa[3], double xb[3]);
 void fl_aerobox_vector_to_basic(const fl_aerobox_set *s, const double va[3], double vb[3]);
+
+/* The rows (rows true) or columns of m, a matrix of an aerodynamic file (AJJ, SKJ, QHJ, ...) labelled "box ID",
+ * are the deck's boxes in order: the count and, when m has labels, every label. Fails (FL_EXIT_INPUT) naming the
+ * file, the deck and the first box that differs: the aerodynamic file was made from other boxes. */
+int fl_aerobox_check_labels(fl_ctx *ctx, const char *aero_path, const char *deck_path, const fl_aerobox_set *boxes,
+                            const fl_matrix *m, bool rows);
 
 #endif

@@ -159,6 +159,11 @@ static int get_ajj(fl_ctx *ctx, job *j, double k, double complex **out)
     if (a->nrows != nb || a->ncols != nb)
         return fl_fail(ctx, FL_EXIT_INPUT, "%s: AJJ is %zu x %zu but the deck has %zu boxes", j->opt->aero, a->nrows,
                        a->ncols, nb);
+    /* the same count of other boxes: the labels say so (dublat labels AJJ's rows and columns "box ID") */
+    int rc;
+    if (j->m.boxes && ((rc = fl_aerobox_check_labels(ctx, j->opt->aero, j->opt->deck, j->m.boxes, a, true)) ||
+                       (rc = fl_aerobox_check_labels(ctx, j->opt->aero, j->opt->deck, j->m.boxes, a, false))))
+        return rc;
     double complex *d = fl_malloc(ctx, nb * nb, sizeof *d);
     if (!d)
         return FL_EXIT_NOMEM;

@@ -14,7 +14,7 @@
  *             and the coordinates of the equations checked against the modal file's)
  *   eom       eom_check_modal_kind, eom_coords_read, eom_boxmodes_read (PHIKD/PHIKC/PHIKS or PHIJ); with a
  *             second file eom_check_aero_kind, eom_aero_klist of QHH and AJJ with their coordinates and boxes
- *             checked at every k (eom_check_coord_labels, eom_check_box_labels), and eom_force_points (SKJ,
+ *             checked at every k (eom_check_coord_labels, fl_aerobox_check_labels), and eom_force_points (SKJ,
  *             D2JK of the aerodynamic file)
  *   dublat    dublat_modes_from_interp (PHIKD, PHIKC, PHIKS) or dublat_modes_from_matrix (PHIJ)
  *   flexstab  fs_modes_from_interp (PHIKD, PHIKC, PHIKS, KHH, MHH)
@@ -171,11 +171,11 @@ static int run_eom_aero(fl_ctx *ctx, const fixed *fx, const fl_matfile *aero, co
                 const fl_matrix *qhj = fl_matfile_find(aero, "QHJ", sel), *qhg = fl_matfile_find(aero, "QHG", sel);
                 r = eom_check_coord_labels(ctx, aero_path, modal_path, co, m, true);
                 if (!r && qhj && !(r = eom_check_coord_labels(ctx, aero_path, modal_path, co, qhj, false)))
-                    r = eom_check_box_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, qhj, false);
+                    r = fl_aerobox_check_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, qhj, false);
                 if (!r && qhg)
                     r = eom_check_coord_labels(ctx, aero_path, modal_path, co, qhg, false);
-            } else if (!(r = eom_check_box_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, m, true))) {
-                r = eom_check_box_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, m, false);
+            } else if (!(r = fl_aerobox_check_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, m, true))) {
+                r = fl_aerobox_check_labels(ctx, aero_path, FUZZ_DECK, fx->boxes, m, false);
             }
         }
         free(kf);

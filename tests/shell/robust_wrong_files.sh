@@ -179,4 +179,16 @@ PY
 expect_line 3 "^loads: $T/eomdup.flm: MHH rows 1 and 2 have the same label 'mode 3'$" \
     "loads: equations with two coordinates of one label: exit 3" -- \
     "$FL_BIN/loads" cases/bah/bah.bdf $B/interp.flm $B/aic.flm "$T/eomdup.flm" -o "$T/x.flm"
+# loads: an AIC file of as many boxes, but other ones (box 1002 relabelled box 9002 throughout: the count alone
+# would not see it)
+/usr/bin/python3 - $B/aic.flm "$T/aicother.flm" <<'PY'
+import sys
+sys.path.insert(0, 'tests/fuzz')
+from flm_crc import fix_crcs
+b = bytearray(open(sys.argv[1], 'rb').read()).replace(b'box 1002', b'box 9002')
+open(sys.argv[2], 'wb').write(fix_crcs(b))
+PY
+expect_line 3 "^loads: $T/aicother.flm: AJJ box 2 is 'box 9002' but the deck's box 2 is box 1002: the aerodynamic file was made from other boxes$" \
+    "loads: an AIC file of other boxes with the same count: exit 3, names the box" -- \
+    "$FL_BIN/loads" cases/bah/bah.bdf $B/interp.flm "$T/aicother.flm" $B/eom.flm -o "$T/x.flm"
 exit 0
