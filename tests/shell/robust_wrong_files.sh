@@ -113,6 +113,17 @@ expect_line 3 "^eqmod: $T/ldy.flm: LM1 column 1 is labelled 'y', but coordinate 
     echo "not ok - a refused pair wrote an output"
 # loads: the BAH interp file with equations of another model (2 coordinates, not 11)
 B=cases/bah/ref
+# relabel SRC DST OLD NEW: a copy of the matrix file SRC with every OLD replaced by NEW (same length) and its
+# checksums recomputed, so that only the labels are wrong
+relabel() {
+    /usr/bin/python3 - "$@" <<'PY'
+import sys
+sys.path.insert(0, 'tests/fuzz')
+from flm_crc import fix_crcs
+b = bytearray(open(sys.argv[1], 'rb').read()).replace(sys.argv[3].encode(), sys.argv[4].encode())
+open(sys.argv[2], 'wb').write(fix_crcs(b))
+PY
+}
 expect_line 3 "^loads: inconsistent generalized coordinates: cases/ar100-theodorsen/ref/eom.flm has 2 coordinates \(MHH 2 x 2\), $B/interp.flm has 11 modes" \
     "loads: equations of another model: exit 3, names both files and both counts" -- \
     "$FL_BIN/loads" cases/bah/bah.bdf $B/interp.flm $B/aic.flm cases/ar100-theodorsen/ref/eom.flm -o "$T/x.flm"
@@ -158,36 +169,18 @@ expect 3 "^interp: $T/mtwice.flm: PHIG columns 2 and 6 are both mode 2$" \
     "a modes file with one mode number twice: exit 3, names file, columns and mode" -- \
     "$FL_BIN/interp" cases/bah/bah.bdf "$T/mtwice.flm" -o "$T/x.flm"
 # eom: a coordinate whose label is the name EOMRB gives another one (the equations would have two 'plunge')
-/usr/bin/python3 - cases/bah/ref/interp.flm "$T/plunge.flm" <<'PY'
-import sys
-sys.path.insert(0, 'tests/fuzz')
-from flm_crc import fix_crcs
-b = bytearray(open(sys.argv[1], 'rb').read()).replace(b'mode 3', b'plunge')   # every label of mode 3
-open(sys.argv[2], 'wb').write(fix_crcs(b))
-PY
+relabel cases/bah/ref/interp.flm "$T/plunge.flm" 'mode 3' 'plunge'   # every label of mode 3
 expect_line 3 "^eom: $T/plunge.flm: coordinates 1 \('plunge'\) and 10 \('mode 101'\) are both labelled 'plunge' after the EOMRB and CSMODE renaming" \
     "eom: two coordinates with one label after the EOMRB renaming: exit 3" -- \
     "$FL_BIN/eom" cases/bah/bah.bdf "$T/plunge.flm" $B/aic.flm -o "$T/x.flm"
 # loads: equations with two coordinates of one label (mode 4 relabelled mode 3 throughout)
-/usr/bin/python3 - $B/eom.flm "$T/eomdup.flm" <<'PY'
-import sys
-sys.path.insert(0, 'tests/fuzz')
-from flm_crc import fix_crcs
-b = bytearray(open(sys.argv[1], 'rb').read()).replace(b'mode 4', b'mode 3')
-open(sys.argv[2], 'wb').write(fix_crcs(b))
-PY
+relabel $B/eom.flm "$T/eomdup.flm" 'mode 4' 'mode 3'
 expect_line 3 "^loads: $T/eomdup.flm: MHH rows 1 and 2 have the same label 'mode 3'$" \
     "loads: equations with two coordinates of one label: exit 3" -- \
     "$FL_BIN/loads" cases/bah/bah.bdf $B/interp.flm $B/aic.flm "$T/eomdup.flm" -o "$T/x.flm"
 # loads: an AIC file of as many boxes, but other ones (box 1002 relabelled box 9002 throughout: the count alone
 # would not see it)
-/usr/bin/python3 - $B/aic.flm "$T/aicother.flm" <<'PY'
-import sys
-sys.path.insert(0, 'tests/fuzz')
-from flm_crc import fix_crcs
-b = bytearray(open(sys.argv[1], 'rb').read()).replace(b'box 1002', b'box 9002')
-open(sys.argv[2], 'wb').write(fix_crcs(b))
-PY
+relabel $B/aic.flm "$T/aicother.flm" 'box 1002' 'box 9002'
 expect_line 3 "^loads: $T/aicother.flm: AJJ box 2 is 'box 9002' but the deck's box 2 is box 1002: the aerodynamic file was made from other boxes$" \
     "loads: an AIC file of other boxes with the same count: exit 3, names the box" -- \
     "$FL_BIN/loads" cases/bah/bah.bdf $B/interp.flm "$T/aicother.flm" $B/eom.flm -o "$T/x.flm"
