@@ -278,12 +278,13 @@ static int zero_row(fl_ctx *ctx, fl_matfile *f, const char *name, size_t i)
 }
 
 /* Rows of the load equations for a control system (docs/eqmod.md §2): nr rows labelled lab, with
- * LM1/LM2/LM3 values v[0..2] (nr x ncols each, column major), zero in every other per-row matrix; LOADDEF
+ * LM1/LM2/LM3 values v[0..2] (nr x ncols each, column major), zero in every other per-row matrix (LOAD1G, the
+ * 1 g loads an analyst added: zero, the control signals' increments are what rha reports); LOADDEF
  * module 5 (control signal), units not known (exponents 0). Inputs' LC3 columns get zero rows. */
 static int add_load_rows(fl_ctx *ctx, eqmod_job *j, size_t nr, char *const *lab, const double *const v[3])
 {
     static const char *const ROWS[] = {"LM1", "LM2", "LM3", "LM4", "LM5", "LM4QS", "LM5QS", "LC3", "LC3QS",
-                                       "LOADDEF", NULL};
+                                       "LOADDEF", "LOAD1G", NULL};
     int r = FL_EXIT_OK;
     const fl_matrix *l1 = fl_matfile_find(j->ld, "LM1", NULL);
     if (!l1)
@@ -1226,6 +1227,12 @@ static int op_axes(fl_ctx *ctx, eqmod_job *j, const char *where, const char *to)
         long t = fl_matrix_find_col(khh(j), PAIRS[p].trans);
         if (t < 0)
             continue;
+        if (fl_matrix_find_row(khh(j), PAIRS[p].newlab) >= 0) {
+            r = fl_fail(ctx, FL_EXIT_INPUT, "%s: AXES BODY: '%s' would become '%s', but %s has a coordinate '%s' "
+                        "already (labels are unique)", where, PAIRS[p].trans, PAIRS[p].newlab, j->eq_path,
+                        PAIRS[p].newlab);
+            break;
+        }
         long rr = PAIRS[p].rot ? fl_matrix_find_col(khh(j), PAIRS[p].rot) : -1;
         double cv = PAIRS[p].c * vel;
         double *lsaved = NULL;   /* LM1's column of the translation (displacement rows) */
@@ -1427,6 +1434,29 @@ static int run_line(fl_ctx *ctx, eqmod_job *j, const char *where, char **tok, in
                    "ADDCOORD, BACKUP, RHS, AXES)", where, op);
 }
 
+/* Every value and real attribute of f finite after the operation at `where` (an overflow of the script's
+ * numbers: SCALE, ADD, DYNPRES, a netlist's gains times a stiffness...): the matrix-file writer would refuse
+ * the file later without naming the line. */
+static int check_finite_after(fl_ctx *ctx, const char *where, const char *op, const fl_matfile *f, const char *path)
+{
+    for (size_t i = 0; f && i < f->nmats; i++) {
+        const fl_matrix *m = f->mats[i];
+        size_t r, c;
+        if (fl_matrix_find_nonfinite(m, &r, &c))
+            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s: %s of %s becomes %s at row %zu ('%s'), column %zu ('%s'): "
+                           "the numbers overflow", where, op, m->name, path,
+                           isnan(creal(fl_matrix_get(m, r, c))) || isnan(cimag(fl_matrix_get(m, r, c))) ? "NaN"
+                                                                                                  : "infinite",
+                           r + 1, m->row_labels && m->row_labels[r] ? m->row_labels[r] : "",
+                           c + 1, m->col_labels && m->col_labels[c] ? m->col_labels[c] : "");
+        for (size_t a = 0; a < m->nattrs; a++)
+            if (m->attrs[a].type == FL_ATTR_REAL && !isfinite(m->attrs[a].r))
+                return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s: attribute %s of %s in %s becomes %g: the numbers overflow",
+                               where, op, m->attrs[a].key, m->name, path, m->attrs[a].r);
+    }
+    return FL_EXIT_OK;
+}
+
 int eqmod_run_script(fl_ctx *ctx, eqmod_job *j, const char *text)
 {
     if (!khh(j))
@@ -1452,6 +1482,10 @@ int eqmod_run_script(fl_ctx *ctx, eqmod_job *j, const char *text)
             r = fl_fail(ctx, FL_EXIT_INPUT, "%s: more than 16 fields", where);
         else if (nt > 0) {
             r = run_line(ctx, j, where, tok, nt, false);
+            if (!r)
+                r = check_finite_after(ctx, where, tok[0], j->eq, j->eq_path);
+            if (!r)
+                r = check_finite_after(ctx, where, tok[0], j->ld, j->ld_path);
             nops++;
         }
     }

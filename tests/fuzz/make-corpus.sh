@@ -188,4 +188,7 @@ if os.path.exists(pch):
     open(C + '/fuzz_interp/small_pch.bdf', 'w').write(small + '$$PCH\n' + open(pch).read())
 PY
 
+# eqmod's scripts with their netlists (fuzz_eqmod: tests/fuzz/eqmod_seeds.py)
+rm -rf "${C:?}/fuzz_eqmod" && /usr/bin/python3 tests/fuzz/eqmod_seeds.py "$C/fuzz_eqmod"
+
 for d in "$C"/*; do echo "$(basename "$d"): $(ls "$d" | wc -l) seeds"; done

@@ -32,7 +32,7 @@ L=${FUZZ_LOGS:-$B/logs}                 # logs and findings of this run (two run
 A=${FUZZ_ARTIFACTS:-$B/artifacts}
 CLANG=${CLANG:-clang-14}
 JOBS=${FUZZ_JOBS:-1}
-ALL_TARGETS="fuzz_deck fuzz_matfile fuzz_flmat_import_csv fuzz_flmat_import_mm fuzz_flmat_import_op4 fuzz_f06 fuzz_punch fuzz_netlist fuzz_cards fuzz_interp fuzz_loads fuzz_modes fuzz_flexstab fuzz_ths"
+ALL_TARGETS="fuzz_deck fuzz_matfile fuzz_flmat_import_csv fuzz_flmat_import_mm fuzz_flmat_import_op4 fuzz_f06 fuzz_punch fuzz_netlist fuzz_cards fuzz_interp fuzz_loads fuzz_modes fuzz_flexstab fuzz_ths fuzz_eqmod"
 
 mode=run
 secs=60
@@ -65,6 +65,7 @@ prog_sources() { # target -> the program sources compiled into it
     fuzz_loads) echo "loads/cards loads/input loads/build" ;;
     fuzz_modes) echo "modes/model modes/elements modes/plates modes/substruct modes/solve" ;;
     fuzz_flexstab) echo "flexstab/input flexstab/steady flexstab/deriv flexstab/output flexstab/bodies dublat/aic dublat/bodies dublat/kernel dublat/horseshoe dublat/vmath" ;;
+    fuzz_eqmod) echo "eqmod/ops" ;;
     fuzz_ths) echo "ths/input ths/cards ths/td_cards ths/sys ths/lag ths/peaks ths/td_solve ths/td_ss ths/rfa ths/td_turb ths/solve" ;;
     esac
 }

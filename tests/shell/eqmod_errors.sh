@@ -51,6 +51,12 @@ expect tau 3 "$S/tau.net:2: lag 'act': time constants and frequencies must be po
     'sensor v "CG V3"\nlag act v 1 -0.05\ndrive flap act replace\n'
 expect nonet 4 "$S/nonet.txt:1: CONTROL missing.net: cannot read the netlist: $S/missing.net: cannot open" 'CONTROL missing.net\n'
 expect axes 3 "$S/axes.txt:1: AXES: KHH has stiffness in the column 'plunge'" 'AXES BODY\n'
+# found by tests/fuzz/fuzz_eqmod.c: an overflow of the script's numbers, a label AXES BODY would give twice
+expect overflow 3 "$S/overflow.txt:2: SCALE: KHH of $T/eqs.flm becomes infinite at row 1 ('plunge'), column 1 ('plunge'): the numbers overflow" \
+    'SCALE KHH 1e200\nSCALE KHH 1e200\n'
+expect addover 3 "$S/addover.txt:2: ADD: MHH of $T/eqs.flm becomes infinite at row 1" 'SET MHH 1 1 1e308\nADD MHH 1 1 1e308\n'
+expect axeslabel 3 "$S/axeslabel.txt:2: AXES BODY: 'plunge' would become 'w-body', but $T/eqs.flm has a coordinate 'w-body' already" \
+    'ADDCOORD w-body\nAXES BODY\n'
 # command line
 "$FL_BIN/eqmod" "$T/axes.txt" "$T/eqs.flm" "$T/loads.flm" -o "$T/x.flm" 2>"$T/err"
 [ $? -eq 2 ] && grep -q -- "-l LOADS-OUT.flm" "$T/err" && ok "loads without -l: usage error" || no "loads without -l: $(cat "$T/err")"

@@ -98,3 +98,22 @@ run col 'CONTROL colnet.txt\nRHS INPUT column\n' && ok "CONTROL with an input an
 # column's right-hand side is 0.5 in the state row and 0 elsewhere, and the flap row holds d - 20 x = 0
 check col C3 "A.shape == (3, 1) and abs(A[2, 0] - 0.5) < 1e-15 and A[0, 0] == 0 and A[1, 0] == 0" "C3 = B of the column input"
 check col KHH "A[1, 2] == -20 and A[1, 1] == 1 and A[2, 2] == 20" "flap row d - 20 x = 0, state row x' + 20 x"
+
+# LOAD1G (1 g loads an analyst added to the load equations, docs/cards.md rha) gets a zero row for every row
+# CONTROL appends (ctrl act, cmd flap), so rha still reads the load equations (fuzz_eqmod finding E1: the rows
+# were not added and rha refused the file, "matrix LOAD1G is 4 x 1, expected 6 x 1")
+printf 'LOAD1G,1 g\n"CG D3",0\n"CG V3",0\n"CG A3",9.81\n"WR1 MX",2500\n' >"$T/LOAD1G.csv"
+"$F" import --from csv "$T/LOAD1G.csv" -o "$T/loads1g.flm" --append "$T/loads.flm" --attr MACH=0.2 --attr VEL=50 \
+    --attr RHO=1 --attr Q=1250 --attr REFC=1 --attr SET=SYM 2>"$T/err" &&
+    "$FL_BIN/eqmod" -q "$T/col.txt" "$T/eqs.flm" "$T/loads1g.flm" -o "$T/g1.flm" -l "$T/g1.loads.flm" 2>>"$T/err" &&
+    "$F" export "$T/g1.loads.flm" LOAD1G --to csv -o "$T/g1.csv" 2>>"$T/err" &&
+    /usr/bin/python3 - "$T/g1.csv" <<'PY' && ok "CONTROL: LOAD1G gets zero rows 'ctrl act', 'cmd flap' (the 1 g loads unchanged)" \
+        || no "CONTROL with LOAD1G: $(cat "$T/err")"
+import sys, csv
+r = list(csv.reader(open(sys.argv[1])))[1:]
+want = [("CG D3", 0), ("CG V3", 0), ("CG A3", 9.81), ("WR1 MX", 2500), ("ctrl act", 0), ("cmd flap", 0)]
+sys.exit(0 if [(x[0], float(x[1])) for x in r] == want else 1)
+PY
+printf 'BEGIN BULK\nFREQ,1,0.2,0.5\nENDDATA\n' >"$T/f.bdf"
+"$FL_BIN/rha" -q --input control --psd white --fixed "$T/f.bdf" "$T/g1.flm" "$T/g1.loads.flm" -o "$T/g1r.flm" \
+    >/dev/null 2>"$T/err" && ok "rha reads the closed loop's load equations with LOAD1G" || no "rha with LOAD1G: $(cat "$T/err")"
