@@ -822,7 +822,11 @@ static int op_element(fl_ctx *ctx, eqmod_job *j, const char *where, int what, co
             size_t ri, ci;
             if ((r = index_of(ctx, where, m, rtok, true, &ri)) || (r = index_of(ctx, where, m, ctok, false, &ci)))
                 return r;
-            fl_matrix_set(m, ri, ci, what == EL_SET ? v : fl_matrix_get(m, ri, ci) + v);
+            double complex nv = what == EL_SET ? v : fl_matrix_get(m, ri, ci) + v;
+            if (!isfinite(creal(nv)) || !isfinite(cimag(nv)))
+                return fl_fail(ctx, FL_EXIT_INPUT, "%s: ADD: %s(%zu, %zu) becomes infinite: the numbers overflow", where,
+                               m->name, ri + 1, ci + 1);
+            fl_matrix_set(m, ri, ci, nv);
         }
         count++;
     }
@@ -1281,7 +1285,7 @@ static int op_axes(fl_ctx *ctx, eqmod_job *j, const char *where, const char *to)
         }
         for (size_t i = 0; !r && i < j->eq->nmats; i++) {
             fl_matrix *m = j->eq->mats[i];
-            if (!strcmp(m->name, "COORDS") && m->nrows == k->nrows && m->ncols >= 1) {
+            if (!strcmp(m->name, "COORDS") && m->nrows == khh(j)->nrows && m->ncols >= 1) {   /* KHH: made dense above */
                 fl_matrix_set(m, (size_t)t, 0, 6.0);
                 const char *codes = fl_matrix_get_str(m, "CODES");
                 if (codes && !strstr(codes, "AXES")) {
@@ -1416,6 +1420,9 @@ static int run_line(fl_ctx *ctx, eqmod_job *j, const char *where, char **tok, in
             return fl_fail(ctx, FL_EXIT_INPUT, "%s: BACKUP: '%s' is not a generalized coordinate of %s", where, tok[1],
                            j->eq_path);
         int r = add_all(ctx, j->eq, "KHH", (size_t)row, (size_t)row, kb);
+        if (!r && !isfinite(creal(fl_matrix_get(khh(j), (size_t)row, (size_t)row))))
+            r = fl_fail(ctx, FL_EXIT_INPUT, "%s: BACKUP: KHH('%s', '%s') becomes infinite: the numbers overflow", where,
+                        tok[1], tok[1]);
         if (!r)
             equations_changed(ctx, j);
         return r;
@@ -1435,8 +1442,10 @@ static int run_line(fl_ctx *ctx, eqmod_job *j, const char *where, char **tok, in
 }
 
 /* Every value and real attribute of f finite after the operation at `where` (an overflow of the script's
- * numbers: SCALE, ADD, DYNPRES, a netlist's gains times a stiffness...): the matrix-file writer would refuse
- * the file later without naming the line. */
+ * numbers: SCALE, DYNPRES, a netlist's gains times a stiffness...): the matrix-file writer would refuse the file
+ * later without naming the line. Called after the operations that cost a pass over the files anyway (SCALE,
+ * DYNPRES, CONTROL, RHS, AXES); ADD and BACKUP check the one element they change, SET and ADDCOORD cannot
+ * overflow. */
 static int check_finite_after(fl_ctx *ctx, const char *where, const char *op, const fl_matfile *f, const char *path)
 {
     for (size_t i = 0; f && i < f->nmats; i++) {
@@ -1482,9 +1491,13 @@ int eqmod_run_script(fl_ctx *ctx, eqmod_job *j, const char *text)
             r = fl_fail(ctx, FL_EXIT_INPUT, "%s: more than 16 fields", where);
         else if (nt > 0) {
             r = run_line(ctx, j, where, tok, nt, false);
-            if (!r)
+            static const char *const SCAN[] = {"SCALE", "DYNPRES", "CONTROL", "RHS", "AXES", NULL};
+            bool scan = false;
+            for (size_t s = 0; SCAN[s]; s++)
+                scan = scan || !strcasecmp(tok[0], SCAN[s]);
+            if (!r && scan)
                 r = check_finite_after(ctx, where, tok[0], j->eq, j->eq_path);
-            if (!r)
+            if (!r && scan)
                 r = check_finite_after(ctx, where, tok[0], j->ld, j->ld_path);
             nops++;
         }

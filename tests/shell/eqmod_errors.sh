@@ -54,7 +54,8 @@ expect axes 3 "$S/axes.txt:1: AXES: KHH has stiffness in the column 'plunge'" 'A
 # found by tests/fuzz/fuzz_eqmod.c: an overflow of the script's numbers, a label AXES BODY would give twice
 expect overflow 3 "$S/overflow.txt:2: SCALE: KHH of $T/eqs.flm becomes infinite at row 1 ('plunge'), column 1 ('plunge'): the numbers overflow" \
     'SCALE KHH 1e200\nSCALE KHH 1e200\n'
-expect addover 3 "$S/addover.txt:2: ADD: MHH of $T/eqs.flm becomes infinite at row 1" 'SET MHH 1 1 1e308\nADD MHH 1 1 1e308\n'
+expect addover 3 "$S/addover.txt:2: ADD: MHH(1, 1) becomes infinite: the numbers overflow" 'SET MHH 1 1 1e308\nADD MHH 1 1 1e308\n'
+expect backover 3 "$S/backover.txt:2: BACKUP: KHH('flap', 'flap') becomes infinite" 'SET KHH flap flap 1e308\nBACKUP flap 1e308\n'
 expect axeslabel 3 "$S/axeslabel.txt:2: AXES BODY: 'plunge' would become 'w-body', but $T/eqs.flm has a coordinate 'w-body' already" \
     'ADDCOORD w-body\nAXES BODY\n'
 # command line
