@@ -143,9 +143,13 @@ static int grow(fl_ctx *ctx, fl_matfile *f, size_t i, size_t ar, size_t ac, char
     fl_matrix *g = fl_matrix_new_dense(ctx, m->name, m->field, nr, nc);
     if (!g)
         return FL_EXIT_NOMEM;
-    for (size_t c = 0; c < m->ncols; c++)
-        for (size_t q = 0; q < m->nrows; q++)
-            fl_matrix_set(g, q, c, fl_matrix_get(m, q, c));
+    /* both dense and column major: column c of m is the top of column c of g */
+    for (size_t c = 0; c < m->ncols && m->nrows; c++) {
+        if (m->field == FL_REAL)
+            memcpy(g->re + c * nr, m->re + c * m->nrows, m->nrows * sizeof *g->re);
+        else
+            memcpy(g->cx + c * nr, m->cx + c * m->nrows, m->nrows * sizeof *g->cx);
+    }
     r = fl_matrix_copy_attrs(ctx, g, m);
     for (size_t q = 0; q < nr && !r; q++) {
         const char *l = q < m->nrows ? (m->row_labels ? m->row_labels[q] : NULL) : (rlab ? rlab[q - m->nrows] : NULL);

@@ -15,9 +15,10 @@
  * digits, '.', '_', '-'), whose text runs to the next such line; they are written to a private scratch
  * directory next to the script (its path, for messages, is SCRATCH/fuzz.eqs), so `CONTROL NAME` and
  * `DERIVS NAME` read them. A CONTROL or DERIVS argument with a '/' skips the input (no file outside the
- * scratch directory is ever opened). A first script line "#fuzz: WORD..." (an eqmod comment) selects a variant
- * of the files: noloads (no load equations), nobhh (no BHH), sparse (KHH, MHH, M4 and LM1 stored sparse),
- * noqs (no QS forms, GUSTDELAY, ASTATE, BSTATE), noload1g.
+ * scratch directory is ever opened), and so does a script of more than 64 lines (below). A first script
+ * line "#fuzz: WORD..." (an eqmod comment) selects a variant of the files: noloads (no load equations),
+ * nobhh (no BHH), sparse (KHH, MHH, M4 and LM1 stored sparse), noqs (no QS forms, GUSTDELAY, ASTATE,
+ * BSTATE), noload1g.
  *
  * Invariants beyond "no sanitizer report, no leak": a refusal has a documented exit code (never
  * FL_EXIT_INTERNAL) and a message "SCRIPT:LINE: ..." naming a line of the script that holds an operation (out
@@ -447,8 +448,11 @@ static void check_job(const eqmod_job *j)
             FUZZ_CHECK(m->nrows == nu);
         } else if (!strcmp(m->name, "NLELEM")) {
             FUZZ_CHECK(m->ncols == 8 && m->row_labels);
-            for (size_t z = 0; z < m->nrows; z++)   /* each element's output is a coordinate */
+            for (size_t z = 0; z < m->nrows; z++) {   /* each element's output is a coordinate, its inputs rows of NLU0 */
                 FUZZ_CHECK(m->row_labels[z] && fl_matrix_find_row(k, m->row_labels[z]) >= 0);
+                double nin = creal(fl_matrix_get(m, z, 6)), u0 = creal(fl_matrix_get(m, z, 7));
+                FUZZ_CHECK((nin == 1 || nin == 2) && u0 >= 0 && u0 + nin <= (double)nu);
+            }
         } else if (!strcmp(m->name, "ASTATE")) {
             FUZZ_CHECK(m->nrows == m->ncols && m->nrows >= 2 * n);
             for (size_t q = 0; q < n; q++)
@@ -457,12 +461,19 @@ static void check_job(const eqmod_job *j)
             FUZZ_CHECK(as && m->nrows == as->nrows);
         }
     }
-    (void)el;
+    FUZZ_CHECK(!el || nu > 0);
+    const fl_matrix *l1 = j->ld ? fl_matfile_find(j->ld, "LM1", NULL) : NULL;
+    size_t nl = l1 ? l1->nrows : 0;
+    /* the netlists' external inputs follow the coordinates and the load rows (RHS INPUT copies them) */
+    for (size_t i = 0; i < j->ninputs; i++) {
+        FUZZ_CHECK(j->inputs[i].name && j->inputs[i].col && j->inputs[i].n == n);
+        FUZZ_CHECK(!j->inputs[i].lcol || j->inputs[i].nl == nl);
+        for (size_t q = 0; q < i; q++)
+            FUZZ_CHECK(strcmp(j->inputs[i].name, j->inputs[q].name) != 0);
+    }
     if (!j->ld)
         return;
-    const fl_matrix *l1 = fl_matfile_find(j->ld, "LM1", NULL);
     FUZZ_CHECK(l1 != NULL);
-    size_t nl = l1->nrows;
     expect_unique(nl, l1->row_labels);
     for (size_t i = 0; i < j->ld->nmats; i++) {
         const fl_matrix *m = j->ld->mats[i];
@@ -543,7 +554,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     input in;
     split_input(data, size, &in);
-    if (strlen(in.script) != in.slen || names_outside(in.script)) {
+    size_t nlines = 1;
+    for (const char *q = in.script; *q; q++)
+        nlines += *q == '\n';
+    /* at most 64 script lines: each ADDCOORD grows every n x n matrix (O(n^2)), so 340 of them (a 4 KB input)
+     * cost O(n^3), 20 s under the sanitizers (99 of them 3 s); an analyst's script is a few dozen lines */
+    if (strlen(in.script) != in.slen || nlines > 64 || names_outside(in.script)) {
         free_input(&in);
         return 0;
     }
