@@ -414,7 +414,7 @@ static void check_finite(const fl_matrix *m)
     }
 }
 
-static void check_job(const eqmod_job *j)
+static void check_job(const eqmod_job *j, bool edits_nlelem)
 {
     static const char *const SQ[] = {"KHH", "BHH", "MHH", "QHH", "M4", "M5", "M4QS", "M5QS", NULL};
     static const char *const RHSN[] = {"C3", "C3QS", "COORDS", NULL};
@@ -450,8 +450,9 @@ static void check_job(const eqmod_job *j)
             FUZZ_CHECK(m->ncols == 8 && m->row_labels);
             for (size_t z = 0; z < m->nrows; z++) {   /* each element's output is a coordinate, its inputs rows of NLU0 */
                 FUZZ_CHECK(m->row_labels[z] && fl_matrix_find_row(k, m->row_labels[z]) >= 0);
+                /* as CONTROL writes them (a script may SET NLELEM's values: ths --td checks TYPE, NIN, U0) */
                 double nin = creal(fl_matrix_get(m, z, 6)), u0 = creal(fl_matrix_get(m, z, 7));
-                FUZZ_CHECK((nin == 1 || nin == 2) && u0 >= 0 && u0 + nin <= (double)nu);
+                FUZZ_CHECK(edits_nlelem || ((nin == 1 || nin == 2) && u0 >= 0 && u0 + nin <= (double)nu));
             }
         } else if (!strcmp(m->name, "ASTATE")) {
             FUZZ_CHECK(m->nrows == m->ncols && m->nrows >= 2 * n);
@@ -534,6 +535,16 @@ static void same_file(const fl_matfile *a, const fl_matfile *b)
 
 /* ---------------------------------------------------------------------------------------------------- */
 
+/* Does the input (script or a file) hold the word w, in any case? */
+static bool mentions(const uint8_t *data, size_t size, const char *w)
+{
+    size_t n = strlen(w);
+    for (size_t i = 0; i + n <= size; i++)
+        if (strncasecmp((const char *)data + i, w, n) == 0)
+            return true;
+    return false;
+}
+
 static char dir[512];
 
 int LLVMFuzzerInitialize(int *argc, char ***argv)
@@ -574,7 +585,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (a.rc) {
         check_refusal(&a, in.script);
     } else {
-        check_job(&a.j);
+        check_job(&a.j, mentions(data, size, "NLELEM"));
         run b;   /* the same script on fresh files: the same result */
         run_script(&b, &v, in.script);
         FUZZ_CHECK(b.rc == FL_EXIT_OK);
