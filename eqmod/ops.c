@@ -143,9 +143,13 @@ static int grow(fl_ctx *ctx, fl_matfile *f, size_t i, size_t ar, size_t ac, char
     fl_matrix *g = fl_matrix_new_dense(ctx, m->name, m->field, nr, nc);
     if (!g)
         return FL_EXIT_NOMEM;
-    for (size_t c = 0; c < m->ncols; c++)
-        for (size_t q = 0; q < m->nrows; q++)
-            fl_matrix_set(g, q, c, fl_matrix_get(m, q, c));
+    /* both dense and column major: column c of m is the top of column c of g */
+    for (size_t c = 0; c < m->ncols && m->nrows; c++) {
+        if (m->field == FL_REAL)
+            memcpy(g->re + c * nr, m->re + c * m->nrows, m->nrows * sizeof *g->re);
+        else
+            memcpy(g->cx + c * nr, m->cx + c * m->nrows, m->nrows * sizeof *g->cx);
+    }
     r = fl_matrix_copy_attrs(ctx, g, m);
     for (size_t q = 0; q < nr && !r; q++) {
         const char *l = q < m->nrows ? (m->row_labels ? m->row_labels[q] : NULL) : (rlab ? rlab[q - m->nrows] : NULL);
@@ -278,12 +282,13 @@ static int zero_row(fl_ctx *ctx, fl_matfile *f, const char *name, size_t i)
 }
 
 /* Rows of the load equations for a control system (docs/eqmod.md §2): nr rows labelled lab, with
- * LM1/LM2/LM3 values v[0..2] (nr x ncols each, column major), zero in every other per-row matrix; LOADDEF
+ * LM1/LM2/LM3 values v[0..2] (nr x ncols each, column major), zero in every other per-row matrix (LOAD1G, the
+ * 1 g loads an analyst added: zero, the control signals' increments are what rha reports); LOADDEF
  * module 5 (control signal), units not known (exponents 0). Inputs' LC3 columns get zero rows. */
 static int add_load_rows(fl_ctx *ctx, eqmod_job *j, size_t nr, char *const *lab, const double *const v[3])
 {
     static const char *const ROWS[] = {"LM1", "LM2", "LM3", "LM4", "LM5", "LM4QS", "LM5QS", "LC3", "LC3QS",
-                                       "LOADDEF", NULL};
+                                       "LOADDEF", "LOAD1G", NULL};
     int r = FL_EXIT_OK;
     const fl_matrix *l1 = fl_matfile_find(j->ld, "LM1", NULL);
     if (!l1)
@@ -821,7 +826,11 @@ static int op_element(fl_ctx *ctx, eqmod_job *j, const char *where, int what, co
             size_t ri, ci;
             if ((r = index_of(ctx, where, m, rtok, true, &ri)) || (r = index_of(ctx, where, m, ctok, false, &ci)))
                 return r;
-            fl_matrix_set(m, ri, ci, what == EL_SET ? v : fl_matrix_get(m, ri, ci) + v);
+            double complex nv = what == EL_SET ? v : fl_matrix_get(m, ri, ci) + v;
+            if (!isfinite(creal(nv)) || !isfinite(cimag(nv)))
+                return fl_fail(ctx, FL_EXIT_INPUT, "%s: ADD: %s(%zu, %zu) becomes infinite: the numbers overflow", where,
+                               m->name, ri + 1, ci + 1);
+            fl_matrix_set(m, ri, ci, nv);
         }
         count++;
     }
@@ -1226,6 +1235,12 @@ static int op_axes(fl_ctx *ctx, eqmod_job *j, const char *where, const char *to)
         long t = fl_matrix_find_col(khh(j), PAIRS[p].trans);
         if (t < 0)
             continue;
+        if (fl_matrix_find_row(khh(j), PAIRS[p].newlab) >= 0) {
+            r = fl_fail(ctx, FL_EXIT_INPUT, "%s: AXES BODY: '%s' would become '%s', but %s has a coordinate '%s' "
+                        "already (labels are unique)", where, PAIRS[p].trans, PAIRS[p].newlab, j->eq_path,
+                        PAIRS[p].newlab);
+            break;
+        }
         long rr = PAIRS[p].rot ? fl_matrix_find_col(khh(j), PAIRS[p].rot) : -1;
         double cv = PAIRS[p].c * vel;
         double *lsaved = NULL;   /* LM1's column of the translation (displacement rows) */
@@ -1274,7 +1289,7 @@ static int op_axes(fl_ctx *ctx, eqmod_job *j, const char *where, const char *to)
         }
         for (size_t i = 0; !r && i < j->eq->nmats; i++) {
             fl_matrix *m = j->eq->mats[i];
-            if (!strcmp(m->name, "COORDS") && m->nrows == k->nrows && m->ncols >= 1) {
+            if (!strcmp(m->name, "COORDS") && m->nrows == khh(j)->nrows && m->ncols >= 1) {   /* KHH: made dense above */
                 fl_matrix_set(m, (size_t)t, 0, 6.0);
                 const char *codes = fl_matrix_get_str(m, "CODES");
                 if (codes && !strstr(codes, "AXES")) {
@@ -1409,6 +1424,9 @@ static int run_line(fl_ctx *ctx, eqmod_job *j, const char *where, char **tok, in
             return fl_fail(ctx, FL_EXIT_INPUT, "%s: BACKUP: '%s' is not a generalized coordinate of %s", where, tok[1],
                            j->eq_path);
         int r = add_all(ctx, j->eq, "KHH", (size_t)row, (size_t)row, kb);
+        if (!r && !isfinite(creal(fl_matrix_get(khh(j), (size_t)row, (size_t)row))))
+            r = fl_fail(ctx, FL_EXIT_INPUT, "%s: BACKUP: KHH('%s', '%s') becomes infinite: the numbers overflow", where,
+                        tok[1], tok[1]);
         if (!r)
             equations_changed(ctx, j);
         return r;
@@ -1467,6 +1485,31 @@ int eqmod_check_inputs(fl_ctx *ctx, const eqmod_job *j)
     return FL_EXIT_OK;
 }
 
+/* Every value and real attribute of f finite after the operation at `where` (an overflow of the script's
+ * numbers: SCALE, DYNPRES, a netlist's gains times a stiffness...): the matrix-file writer would refuse the file
+ * later without naming the line. Called after the operations that cost a pass over the files anyway (SCALE,
+ * DYNPRES, CONTROL, RHS, AXES); ADD and BACKUP check the one element they change, SET and ADDCOORD cannot
+ * overflow. */
+static int check_finite_after(fl_ctx *ctx, const char *where, const char *op, const fl_matfile *f, const char *path)
+{
+    for (size_t i = 0; f && i < f->nmats; i++) {
+        const fl_matrix *m = f->mats[i];
+        size_t r, c;
+        if (fl_matrix_find_nonfinite(m, &r, &c))
+            return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s: %s of %s becomes %s at row %zu ('%s'), column %zu ('%s'): "
+                           "the numbers overflow", where, op, m->name, path,
+                           isnan(creal(fl_matrix_get(m, r, c))) || isnan(cimag(fl_matrix_get(m, r, c))) ? "NaN"
+                                                                                                  : "infinite",
+                           r + 1, m->row_labels && m->row_labels[r] ? m->row_labels[r] : "",
+                           c + 1, m->col_labels && m->col_labels[c] ? m->col_labels[c] : "");
+        for (size_t a = 0; a < m->nattrs; a++)
+            if (m->attrs[a].type == FL_ATTR_REAL && !isfinite(m->attrs[a].r))
+                return fl_fail(ctx, FL_EXIT_INPUT, "%s: %s: attribute %s of %s in %s becomes %g: the numbers overflow",
+                               where, op, m->attrs[a].key, m->name, path, m->attrs[a].r);
+    }
+    return FL_EXIT_OK;
+}
+
 int eqmod_run_script(fl_ctx *ctx, eqmod_job *j, const char *text)
 {
     int r0 = eqmod_check_inputs(ctx, j);
@@ -1493,6 +1536,14 @@ int eqmod_run_script(fl_ctx *ctx, eqmod_job *j, const char *text)
             r = fl_fail(ctx, FL_EXIT_INPUT, "%s: more than 16 fields", where);
         else if (nt > 0) {
             r = run_line(ctx, j, where, tok, nt, false);
+            static const char *const SCAN[] = {"SCALE", "DYNPRES", "CONTROL", "RHS", "AXES", NULL};
+            bool scan = false;
+            for (size_t s = 0; SCAN[s]; s++)
+                scan = scan || !strcasecmp(tok[0], SCAN[s]);
+            if (!r && scan)
+                r = check_finite_after(ctx, where, tok[0], j->eq, j->eq_path);
+            if (!r && scan)
+                r = check_finite_after(ctx, where, tok[0], j->ld, j->ld_path);
             nops++;
         }
     }

@@ -184,4 +184,7 @@ if os.path.exists(pch):
 PY
 
 sh tests/fuzz/make-corpus-upstream.sh >/dev/null   # fuzz_upstream_eqs, fuzz_upstream_modal
+# eqmod's scripts with their netlists (fuzz_eqmod: tests/fuzz/eqmod_seeds.py)
+rm -rf "${C:?}/fuzz_eqmod" && /usr/bin/python3 tests/fuzz/eqmod_seeds.py "$C/fuzz_eqmod"
+
 for d in "$C"/*; do echo "$(basename "$d"): $(ls "$d" | wc -l) seeds"; done
