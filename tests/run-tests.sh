@@ -69,6 +69,8 @@ run_pass() {
         # wrappers with the programs' names: scripts call "$FL_BIN/prog" or prog from PATH
         vbin="$log/vbin"
         mkdir -p "$vbin" "$log/vglog"
+        # reachable by the user a test drops to (robust_write.sh runs flmat as nobody): the wrappers and the logs
+        chmod 755 "$log" "$vbin" "$log/vglog"
         for b in "$real_bin"/*; do
             [ -x "$b" ] || continue
             n=$(basename "$b")
@@ -91,7 +93,7 @@ WRAP
         tmp=$(mktemp -d "$log/tmp.XXXXXX")
         if [ "${FL_VALGRIND:-0}" = 1 ]; then
             vgl="$log/vglog/$(echo "$rel" | tr / _)"
-            mkdir -p "$vgl"
+            mkdir -p "$vgl" && chmod 1777 "$vgl"
             (cd "$top" && FL_TMP="$tmp" FL_BIN="$vbin" PATH="$vbin:$PATH" FL_VGLOG="$vgl" sh "$s") >"$out" 2>&1
             rc=$?
             for v in "$vgl"/*.vg; do
