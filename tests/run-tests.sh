@@ -29,6 +29,16 @@ count_tap() { # file -> sets p f
     f=$(grep -c '^not ok\b' "$1")
 }
 
+tally() { # name out: add this test's p passed and f failed to the totals, print its line (and its output when it failed)
+    pass=$((pass + p)); fail=$((fail + f))
+    if [ "$f" -gt 0 ]; then
+        failed_list="$failed_list $tag$1"
+        echo "FAIL $tag$1 ($p passed, $f failed)"; sed 's/^/    /' "$2" | tail -40
+    else
+        echo "ok   $tag$1 ($p)"
+    fi
+}
+
 # One pass over the unit tests of $FL_UNIT and the shell tests with the programs of $FL_BIN; tag prefixes the
 # lines and the failures ("" or "asan ").
 run_pass() {
@@ -55,13 +65,7 @@ run_pass() {
         f2=$(grep -c '^\[  FAILED  \] [0-9]* test(s)' "$out")
         f=$((f - f2))
         if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-        pass=$((pass + p)); fail=$((fail + f))
-        if [ "$f" -gt 0 ]; then
-            failed_list="$failed_list $tag$name"
-            echo "FAIL $tag$name ($p passed, $f failed)"; sed 's/^/    /' "$out" | tail -40
-        else
-            echo "ok   $tag$name ($p)"
-        fi
+        tally "$name" "$out"
     done
 
     real_bin=$FL_BIN
@@ -107,13 +111,7 @@ WRAP
         fi
         count_tap "$out"
         if [ "$rc" -ne 0 ] && [ "$p" -eq 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-        pass=$((pass + p)); fail=$((fail + f))
-        if [ "$f" -gt 0 ]; then
-            failed_list="$failed_list $tag$rel"
-            echo "FAIL $tag$rel ($p passed, $f failed)"; sed 's/^/    /' "$out" | tail -40
-        else
-            echo "ok   $tag$rel ($p)"
-        fi
+        tally "$rel" "$out"
     done
 }
 
