@@ -5,6 +5,7 @@
 #include "bodies.h"
 #include "fl_alloc.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -199,15 +200,31 @@ double fs_sup_influence(const fs_box *s, const double p[2], double B, size_t *de
  * t = alpha + (beta - alpha)(1 - cos phi)/2 (removes the 1/S end singularities). Regular for h != 0; an infinite
  * strip gives G(LE) = -pi B in the wave zone x - B h > xi_LE (Ackeret's w = B DCp / 4 carried along the Mach
  * lines), 0 elsewhere.
+ * At an end on the Mach cone (a root r of S^2 = c t^2 + b t + a0) S^2 is evaluated as (t - r)(c (t + r) + b), with
+ * t - r from phi directly ((beta - alpha) sin^2(phi/2) or -(beta - alpha) cos^2(phi/2)): a^2 - B^2 r^2 there is the
+ * difference of two nearly equal numbers, and its round-off, of the order of 1e-16 a^2, made the integrand noisy
+ * near the end, so that the adaptive rule below could not meet its tolerance (some edges took 10^8 evaluations).
  */
 typedef struct edge_par {
     double A, m, B, h, g0, alpha, beta;
+    double c, b;                /* S^2 = c t^2 + b t + a0                                                    */
+    bool alpha_mach, beta_mach; /* alpha, beta is a root of S^2 (the edge meets the Mach cone there)         */
 } edge_par;
 
 static double offset_integrand(const edge_par *e, double phi)
 {
-    double w = e->beta - e->alpha, t = e->alpha + 0.5 * w * (1.0 - cos(phi)), dt = 0.5 * w * sin(phi);
-    double a = e->A - e->m * t, r2 = t * t + e->h * e->h, s2 = a * a - e->B * e->B * r2;
+    double w = e->beta - e->alpha, sh = sin(0.5 * phi), ch = cos(0.5 * phi);
+    double from_lo = w * sh * sh, to_hi = w * ch * ch;   /* t - alpha, beta - t, both without cancellation */
+    double t = from_lo <= to_hi ? e->alpha + from_lo : e->beta - to_hi, dt = w * sh * ch;
+    double a = e->A - e->m * t, r2 = t * t + e->h * e->h, s2;
+    if (e->alpha_mach && e->beta_mach)
+        s2 = -e->c * from_lo * to_hi;
+    else if (e->alpha_mach)
+        s2 = from_lo * (e->c * (t + e->alpha) + e->b);
+    else if (e->beta_mach)
+        s2 = -to_hi * (e->c * (t + e->beta) + e->b);
+    else
+        s2 = a * a - e->B * e->B * r2;
     if (!(s2 > 0))
         return 0.0;
     double S = sqrt(s2);
@@ -224,12 +241,15 @@ static double gauss8(const edge_par *e, double p0, double p1)
     return s * d;
 }
 
-static double adapt(const edge_par *e, double p0, double p1, double whole, double tol, int depth)
+/* Adaptive Gauss-Legendre: split until the two halves agree with the whole within tol (halved at each split) or
+ * within floor, the round-off of the integral (a tolerance below it cannot be met and would only split to depth
+ * 30 everywhere). */
+static double adapt(const edge_par *e, double p0, double p1, double whole, double tol, double floor, int depth)
 {
     double mid = 0.5 * (p0 + p1), l = gauss8(e, p0, mid), r = gauss8(e, mid, p1);
-    if (depth >= 30 || fabs(l + r - whole) <= tol)
+    if (depth >= 30 || fabs(l + r - whole) <= fmax(tol, floor))
         return l + r;
-    return adapt(e, p0, mid, l, 0.5 * tol, depth + 1) + adapt(e, mid, p1, r, 0.5 * tol, depth + 1);
+    return adapt(e, p0, mid, l, 0.5 * tol, floor, depth + 1) + adapt(e, mid, p1, r, 0.5 * tol, floor, depth + 1);
 }
 
 static double edge_G(const double e0[2], const double e1[2], const double p[2], double h, double B)
@@ -264,7 +284,7 @@ static double edge_G(const double e0[2], const double e1[2], const double p[2], 
         double al = bp[k], be = bp[k + 1], tm = 0.5 * (al + be), am = A - m * tm;
         if (!(be > al) || !(am > 0) || !(am * am - B * B * (tm * tm + h * h) > 0))
             continue;
-        edge_par e = {A, m, B, h, 0.0, al, be};
+        edge_par e = {A, m, B, h, 0.0, al, be, c, b, mach[k], mach[k + 1]};
         if (al < 0 && be > 0 && A * A - B * B * h * h > 0)
             e.g0 = A / sqrt(A * A - B * B * h * h);
         /* boundary terms -t S / r^2 (0 at a Mach-cone end) */
@@ -274,8 +294,8 @@ static double edge_G(const double e0[2], const double e1[2], const double p[2], 
                 G += (j ? -1.0 : 1.0) * t * sqrt(s2) / (t * t + h * h);
         }
         G -= e.m * e.g0 * 0.5 * log((be * be + h * h) / (al * al + h * h));
-        double whole = gauss8(&e, 0.0, M_PI);
-        G += adapt(&e, 0.0, M_PI, whole, 1e-12 * (fabs(whole) + B * (be - al)), 0);
+        double whole = gauss8(&e, 0.0, M_PI), scale = fabs(whole) + B * (be - al);
+        G += adapt(&e, 0.0, M_PI, whole, 1e-12 * scale, 8.0 * DBL_EPSILON * scale, 0);
     }
     return G;
 }

@@ -143,6 +143,72 @@ static void test_parallel_kernel(void **state)
     }
 }
 
+/* Per unit DCp, the closed form of the parallel-plane kernel of a rectangular box (unswept edges, m = 0): an edge
+ * at x_e, A = x - x_e, gives G = [-t S / r^2] - B [asin(t / rho)] over the part of the edge with |t| < rho,
+ * rho^2 = A^2 / B^2 - h^2 (S = B sqrt(rho^2 - t^2)), and w = -(G(LE) - G(TE)) / 4 pi (docs/flexstab.md "Nonplanar
+ * surfaces at M > 1"). */
+static double rect_edge_G(double xe, double y0, double y1, const double p[2], double h, double B)
+{
+    double A = p[0] - xe, rho2 = A * A / (B * B) - h * h;
+    if (A <= 0 || rho2 <= 0)
+        return 0.0;
+    double rho = sqrt(rho2), lo = fmax(y0 - p[1], -rho), hi = fmin(y1 - p[1], rho);
+    if (hi <= lo)
+        return 0.0;
+    double G = -B * (asin(fmin(hi / rho, 1.0)) - asin(fmax(lo / rho, -1.0)));
+    if (hi < rho)
+        G -= hi * B * sqrt(rho2 - hi * hi) / (hi * hi + h * h);
+    if (lo > -rho)
+        G += lo * B * sqrt(rho2 - lo * lo) / (lo * lo + h * h);
+    return G;
+}
+
+/* The parallel-plane kernel's quadrature (fs_sup_influence_offset) against that closed form, on a rectangular box
+ * (chord 1, span 0.5, M 2) seen from points all round it at four heights, among them points whose Mach cone cuts
+ * an edge within 1e-2 of its end (the case that once cost 1.7e8 integrand evaluations and lost 1.4e-7: the
+ * round-off of S^2 near a Mach-cone end): 1e-12 of the strip value B/4. And additivity on a swept box: the box
+ * split spanwise in two (its edges cut where the Mach cone need not be) gives the same influence, 1e-12. */
+static void test_parallel_kernel_quadrature(void **state)
+{
+    (void)state;
+    double B = sqrt(3.0), worst = 0, worst_split = 0;
+    fs_box s = {0};
+    s.lle[1][1] = 0.5;
+    s.lte[0][0] = s.lte[1][0] = 1, s.lte[1][1] = 0.5;
+    static const double hs[4] = {1e-4, 1e-2, 0.3, 1.0};
+    size_t n = 0;
+    for (int k = 0; k < 4; k++)
+        for (double x = -0.3; x < 4.5; x += 0.173)
+            for (double y = -2.3; y < 2.8; y += 0.0731) {
+                double p[2] = {x, y}, h = hs[k];
+                double exact = -(rect_edge_G(0, 0, 0.5, p, h, B) - rect_edge_G(1, 0, 0.5, p, h, B)) / (4 * M_PI);
+                worst = fmax(worst, fabs(fs_sup_influence_offset(&s, p, h, B) - exact));
+                n++;
+            }
+    /* the point of the 1.7e8 evaluations: A = 3.04, h = 0.3, the edge's end 0.0106 inside the Mach cone */
+    double p0[2] = {3.04, -1.71875}, e0 = -(rect_edge_G(0, 0, 0.5, p0, 0.3, B) - rect_edge_G(1, 0, 0.5, p0, 0.3, B)) /
+                                          (4 * M_PI);
+    worst = fmax(worst, fabs(fs_sup_influence_offset(&s, p0, 0.3, B) - e0));
+    fs_box f = {0}, f1 = {0}, f2 = {0};   /* swept: LE 0 -> (0.3, 0.5), TE 0.25 -> (0.55, 0.5); cut at span 0.2 */
+    f.lle[1][0] = 0.3, f.lle[1][1] = 0.5;
+    f.lte[0][0] = 0.25, f.lte[1][0] = 0.55, f.lte[1][1] = 0.5;
+    f1 = f, f2 = f;
+    f1.lle[1][0] = f2.lle[0][0] = 0.12, f1.lle[1][1] = f2.lle[0][1] = 0.2;
+    f1.lte[1][0] = f2.lte[0][0] = 0.37, f1.lte[1][1] = f2.lte[0][1] = 0.2;
+    for (int k = 0; k < 4; k++)
+        for (double x = -0.2; x < 3.0; x += 0.137)
+            for (double y = -1.5; y < 2.0; y += 0.0917) {
+                double p[2] = {x, y}, h = hs[k];
+                double w = fs_sup_influence_offset(&f, p, h, B),
+                       w12 = fs_sup_influence_offset(&f1, p, h, B) + fs_sup_influence_offset(&f2, p, h, B);
+                worst_split = fmax(worst_split, fabs(w - w12));
+            }
+    printf("offset kernel quadrature: %zu points, largest error against the closed form %.3g of B/4; swept box = "
+           "its two halves within %.3g of B/4\n", n + 1, worst / (B / 4), worst_split / (B / 4));
+    assert_true(worst < 1e-12 * B / 4);
+    assert_true(worst_split < 1e-12 * B / 4);
+}
+
 /* Two parallel wings (biplane, M 2, chord 1, span 2 each side): with B h > c no point of one wing lies in the
  * Mach cone of the other: CL_alpha = 2 x the single wing's (1e-12); at c/2 < B h < c the 2-D wave picture leaves
  * the lift of the first B h of each chord: CL_alpha / (2 x single) = B h / c (found 0.505 vs 0.520; 5 % for the tips);
@@ -192,6 +258,7 @@ int main(void)
         cmocka_unit_test(test_dihedral),
         cmocka_unit_test(test_noncoplanar_no_interference),
         cmocka_unit_test(test_parallel_kernel),
+        cmocka_unit_test(test_parallel_kernel_quadrature),
         cmocka_unit_test(test_parallel_surfaces),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
