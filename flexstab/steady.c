@@ -242,14 +242,15 @@ static double gauss8(const edge_par *e, double p0, double p1)
 }
 
 /* Adaptive Gauss-Legendre: split until the two halves agree with the whole within tol (halved at each split) or
- * within floor, the round-off of the integral (a tolerance below it cannot be met and would only split to depth
+ * within round_off, the round-off of the integral (a tolerance below it cannot be met and would only split to depth
  * 30 everywhere). */
-static double adapt(const edge_par *e, double p0, double p1, double whole, double tol, double floor, int depth)
+static double adapt(const edge_par *e, double p0, double p1, double whole, double tol, double round_off, int depth)
 {
     double mid = 0.5 * (p0 + p1), l = gauss8(e, p0, mid), r = gauss8(e, mid, p1);
-    if (depth >= 30 || fabs(l + r - whole) <= fmax(tol, floor))
+    if (depth >= 30 || fabs(l + r - whole) <= fmax(tol, round_off))
         return l + r;
-    return adapt(e, p0, mid, l, 0.5 * tol, floor, depth + 1) + adapt(e, mid, p1, r, 0.5 * tol, floor, depth + 1);
+    return adapt(e, p0, mid, l, 0.5 * tol, round_off, depth + 1) +
+           adapt(e, mid, p1, r, 0.5 * tol, round_off, depth + 1);
 }
 
 static double edge_G(const double e0[2], const double e1[2], const double p[2], double h, double B)
