@@ -54,7 +54,7 @@ run_pass() {
         out="$log/$tag$name.out"
         if [ "${FL_VALGRIND:-0}" = 1 ]; then
             (cd "$top" && OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
-                "$t") >"$out" 2>&1
+                --show-leak-kinds=definite "$t") >"$out" 2>&1
         else
             (cd "$top" && "$t") >"$out" 2>&1
         fi
